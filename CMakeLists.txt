@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(shadebench VERSION 0.1 LANGUAGES C CXX)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(SB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SB_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+# No -ffast-math anywhere: it assumes no NaN or Inf, which would hide exactly the
+# faults the hard-case suite looks for.
+add_compile_options(-Wall -Wextra)
+if(SB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)          # before glslang (its config needs Threads::Threads)
+find_package(PNG REQUIRED)
+find_package(Vulkan REQUIRED)
+find_package(glslang CONFIG REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(GTest REQUIRED)
+
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+find_program(SPIRV_VAL spirv-val REQUIRED)
+
+add_subdirectory(pipelines/soft)
+add_subdirectory(meshes)
+if(EXISTS ${CMAKE_SOURCE_DIR}/spirv/CMakeLists.txt)
+  add_subdirectory(spirv)
+endif()
+if(EXISTS ${CMAKE_SOURCE_DIR}/pipelines/vulkan/CMakeLists.txt)
+  add_subdirectory(pipelines/vulkan)
+endif()
+add_subdirectory(bench)
+
+enable_testing()
+add_subdirectory(tests)

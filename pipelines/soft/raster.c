@@ -1,0 +1,593 @@
+/* The scanline rasterizer and the span loops of the four interpolants (SPEC §1, §3).
+ *
+ * Coverage is exact: positions are integers in 1/256 px, and each row's first and
+ * last pixel come from an integer division kept incrementally (a Bresenham-style
+ * quotient and remainder), so a pixel centre on an edge follows the top-left rule
+ * bit for bit. Left edges are inclusive, right edges exclusive, rows y0 <= yc < y2.
+ *
+ * Work is split into blocks of SB_ROW_BLOCK rows dealt round-robin to the threads.
+ * Everything a row computes depends only on the triangle and the row, never on
+ * which rows a thread visited before, so the image is bit-identical for every
+ * thread count: the EA edge recurrences restart from anchors at fixed rows. */
+#include <limits.h>
+#include <math.h>
+#include <string.h>
+
+#include "soft_internal.h"
+
+/* ---------------------------------------------------------------- coverage */
+
+static inline int64_t floor_div(int64_t n, int64_t d, int64_t *rem) { /* d > 0 */
+    int64_t q = n / d, r = n % d;
+    if (r < 0) {
+        r += d;
+        --q;
+    }
+    *rem = r;
+    return q;
+}
+
+static inline int64_t ceil_div(int64_t n, int64_t d) { /* d > 0 */
+    int64_t r;
+    int64_t q = floor_div(n, d, &r);
+    return q + (r > 0);
+}
+
+/* The x-crossing of edge a->b (ya < yb) with the row of pixel centres yc = j + 1/2,
+ * as the first pixel index whose centre is at or right of it: ceil(N / M) with
+ * N = Xa D + (Xb - Xa)(Yc - Ya) - 128 D, M = 256 D, D = Yb - Ya (see the file comment). */
+typedef struct edge_x {
+    int64_t q, r, m, qs, rs;
+} edge_x;
+
+static void edge_x_init(edge_x *e, const sb_wvert *a, const sb_wvert *b, int j) {
+    int64_t d = (int64_t)b->Y - a->Y, yc = 256 * (int64_t)j + 128;
+    int64_t n = (int64_t)a->X * d + ((int64_t)b->X - a->X) * (yc - a->Y) - 128 * d;
+    e->m = 256 * d;
+    e->q = floor_div(n, e->m, &e->r);
+    e->qs = floor_div(256 * ((int64_t)b->X - a->X), e->m, &e->rs);
+}
+
+static inline int64_t edge_x_ceil(const edge_x *e) { return e->q + (e->r > 0); }
+
+static inline void edge_x_step(edge_x *e) {
+    e->q += e->qs;
+    e->r += e->rs;
+    if (e->r >= e->m) {
+        e->r -= e->m;
+        ++e->q;
+    }
+}
+
+/* ------------------------------------------------------- EA edge recurrence */
+
+/* The normal along an edge, slerp(Na, Nb, t) with t = (yc - ya)/(yb - ya), is a
+ * sinusoid in the row index with a fixed angle step w per row, so each component
+ * follows the Chebyshev recurrence n[j+1] = 2 cos(w) n[j] - n[j-1] (Barrera, Hast
+ * and Bengtsson 2004). In float32 that form is unstable for small w (2 cos w rounds
+ * to 2 and the step is lost), so it runs in Reinsch's difference form
+ *   n[j+1] = n[j] + e[j],  e[j+1] = e[j] - k n[j+1],  k = 4 sin^2(w/2),
+ * whose coefficient keeps its relative precision, and restarts from a double
+ * evaluation every SB_EA_EDGE_ANCHOR rows, counted from the edge's top row, so the
+ * drift stays bounded on any edge length. */
+#define SB_EA_EDGE_ANCHOR 64
+#define SB_EA_SPAN_ANCHOR 64
+
+typedef struct ea_edge {
+    const double *na, *nb;
+    sb_slerp_d sl;
+    double ya, inv_dy; /* window y of the top vertex, 1 / (yb - ya) */
+    int j_top;         /* first row of the edge; anchors at j_top + m K */
+    int j;             /* row of the state below, INT_MIN when none */
+    float n[3], e[3], k;
+} ea_edge;
+
+static void ea_edge_init(ea_edge *ed, const sb_wvert *a, const sb_wvert *b) {
+    ed->na = a->nd;
+    ed->nb = b->nd;
+    sb_slerp_prepare(a->nd, b->nd, &ed->sl);
+    ed->ya = a->Y / 256.0;
+    ed->inv_dy = 256.0 / ((double)b->Y - a->Y);
+    ed->j_top = (int)ceil_div((int64_t)a->Y - 128, 256);
+    ed->j = INT_MIN;
+    double w = ed->sl.mode == SB_SLERP_SIN ? ed->sl.theta * ed->inv_dy : 0.0;
+    double s = sin(0.5 * w);
+    ed->k = (float)(4.0 * s * s);
+}
+
+static void ea_edge_eval_d(const ea_edge *ed, int j, double out[3]) {
+    double t = ((j + 0.5) - ed->ya) * ed->inv_dy, wa, wb;
+    sb_slerp_weights(&ed->sl, t, &wa, &wb);
+    for (int i = 0; i < 3; ++i) out[i] = wa * ed->na[i] + wb * ed->nb[i];
+}
+
+static void ea_edge_anchor(ea_edge *ed, int j) {
+    double n0[3], n1[3];
+    ea_edge_eval_d(ed, j, n0);
+    ea_edge_eval_d(ed, j + 1, n1);
+    for (int i = 0; i < 3; ++i) {
+        ed->n[i] = (float)n0[i];
+        ed->e[i] = (float)(n1[i] - n0[i]);
+    }
+    ed->j = j;
+}
+
+static inline void ea_edge_step(ea_edge *ed) {
+    for (int i = 0; i < 3; ++i) {
+        ed->n[i] += ed->e[i];
+        ed->e[i] -= ed->k * ed->n[i];
+    }
+    ++ed->j;
+}
+
+/* Moves the edge's state to row j, deterministically: from the anchor at or above j. */
+static void ea_edge_seek(ea_edge *ed, int j, float out[3]) {
+    if (ed->sl.mode == SB_SLERP_NEAREST) {
+        double n[3];
+        ea_edge_eval_d(ed, j, n);
+        for (int i = 0; i < 3; ++i) out[i] = (float)n[i];
+        return;
+    }
+    int anchor = ed->j_top + (j - ed->j_top) / SB_EA_EDGE_ANCHOR * SB_EA_EDGE_ANCHOR;
+    if (ed->j == INT_MIN || ed->j > j || ed->j < anchor) ea_edge_anchor(ed, anchor);
+    while (ed->j < j) ea_edge_step(ed);
+    memcpy(out, ed->n, sizeof ed->n);
+}
+
+/* ---------------------------------------------------------------- the rows */
+
+typedef struct tri_setup {
+    const sb_wvert *v[3]; /* sorted by y, top first */
+    int right_short;      /* the short edges are on the right */
+    double x0, y0;        /* V0 in window units */
+    double b1x, b1y, b2x, b2y; /* barycentric planes: b_i = b_ix (x - x0) + b_iy (y - y0) */
+    uint8_t flags;
+} tri_setup;
+
+typedef struct row_out {
+    float *shade, *depth, *normals;
+    uint8_t *skip;
+} row_out;
+
+static inline void store_skip(uint8_t *skip, float z, float old, uint8_t bits) {
+    *skip = (uint8_t)(bits | ((old < 1.0f && old - z < SB_DEPTH_TIE) ? SB_SKIP_DEPTH_TIE : 0));
+}
+
+static inline void mark_lost(uint8_t *skip, float z, float old) {
+    if (z - old < SB_DEPTH_TIE) *skip |= SB_SKIP_DEPTH_TIE;
+}
+
+static inline double plane_at(const tri_setup *t, double bx, double by, double x, double y) {
+    return bx * (x - t->x0) + by * (y - t->y0);
+}
+
+/* The linear interpolation of a vertex attribute at (x, y), in double. */
+static inline double lerp3(const tri_setup *t, double a0, double a1, double a2, double x,
+                           double y) {
+    double b1 = plane_at(t, t->b1x, t->b1y, x, y), b2 = plane_at(t, t->b2x, t->b2y, x, y);
+    return a0 + b1 * (a1 - a0) + b2 * (a2 - a0);
+}
+
+static void row_gouraud(const sb_raster_job *job, const tri_setup *t, int j, int i0, int i1,
+                        row_out *o) {
+    const sb_wvert *a = t->v[0], *b = t->v[1], *c = t->v[2];
+    double yc = j + 0.5, xs = i0 + 0.5;
+    float z0 = (float)lerp3(t, a->z, b->z, c->z, xs, yc);
+    float dz = (float)(t->b1x * (b->z - a->z) + t->b2x * (c->z - a->z));
+    float s0 = (float)lerp3(t, a->shade, b->shade, c->shade, xs, yc);
+    float ds = (float)(t->b1x * (b->shade - a->shade) + t->b2x * (c->shade - a->shade));
+    int n = i1 - i0;
+    float *depth = o->depth + i0, *shade = o->shade + i0;
+    if (!(job->flags & (SB_SOFT_SKIP | SB_SOFT_NORMALS))) {
+        for (int k = 0; k < n; ++k) {
+            float z = z0 + (float)k * dz;
+            if (z < depth[k]) {
+                depth[k] = z;
+                shade[k] = s0 + (float)k * ds;
+            }
+        }
+        return;
+    }
+    for (int k = 0; k < n; ++k) {
+        float z = z0 + (float)k * dz;
+        if (z < depth[k]) {
+            if (o->skip) store_skip(o->skip + i0 + k, z, depth[k], t->flags);
+            depth[k] = z;
+            shade[k] = s0 + (float)k * ds;
+            if (o->normals) {
+                double x = xs + k, nn[3], l = 0.0;
+                for (int q = 0; q < 3; ++q) {
+                    nn[q] = lerp3(t, a->nd[q], b->nd[q], c->nd[q], x, yc);
+                    l += nn[q] * nn[q];
+                }
+                l = l > 0.0 ? 1.0 / sqrt(l) : 0.0;
+                for (int q = 0; q < 3; ++q) o->normals[3 * (i0 + k) + q] = (float)(nn[q] * l);
+            }
+        } else if (o->skip) {
+            mark_lost(o->skip + i0 + k, z, depth[k]);
+        }
+    }
+}
+
+/* Phong's project rule where the interpolated normal is shorter than 1e-6: the normal
+ * of the vertex with the largest barycentric weight (finite, unit; as the shaders do). */
+static const double *phong_nearest(const tri_setup *t, double x, double y) {
+    double b1 = plane_at(t, t->b1x, t->b1y, x, y), b2 = plane_at(t, t->b2x, t->b2y, x, y);
+    double b0 = 1.0 - b1 - b2;
+    if (b0 >= b1 && b0 >= b2) return t->v[0]->nd;
+    return b1 >= b2 ? t->v[1]->nd : t->v[2]->nd;
+}
+
+static void row_phong(const sb_raster_job *job, const tri_setup *t, int j, int i0, int i1,
+                      row_out *o) {
+    const sb_wvert *a = t->v[0], *b = t->v[1], *c = t->v[2];
+    const sb_light_f *lt = &job->light;
+    double yc = j + 0.5, xs = i0 + 0.5;
+    float z0 = (float)lerp3(t, a->z, b->z, c->z, xs, yc);
+    float dz = (float)(t->b1x * (b->z - a->z) + t->b2x * (c->z - a->z));
+    float n0[3], dn[3];
+    for (int q = 0; q < 3; ++q) {
+        n0[q] = (float)lerp3(t, a->n[q], b->n[q], c->n[q], xs, yc);
+        dn[q] = (float)(t->b1x * (b->n[q] - a->n[q]) + t->b2x * (c->n[q] - a->n[q]));
+    }
+    int n = i1 - i0;
+    float *depth = o->depth + i0, *shade = o->shade + i0;
+    for (int k = 0; k < n; ++k) {
+        float z = z0 + (float)k * dz;
+        if (!(z < depth[k])) {
+            if (o->skip) mark_lost(o->skip + i0 + k, z, depth[k]);
+            continue;
+        }
+        float fk = (float)k;
+        float nx = n0[0] + fk * dn[0], ny = n0[1] + fk * dn[1], nz = n0[2] + fk * dn[2];
+        float len2 = nx * nx + ny * ny + nz * nz;
+        uint8_t bits = t->flags;
+        if (len2 < 1e-6f) {
+            bits |= SB_SKIP_NEAR_OPPOSITE;
+            if (len2 < 1e-12f) {
+                const double *nd = phong_nearest(t, xs + k, yc);
+                nx = (float)nd[0];
+                ny = (float)nd[1];
+                nz = (float)nd[2];
+                len2 = 1.0f;
+            }
+        }
+        float inv = 1.0f / sqrtf(len2);
+        nx *= inv;
+        ny *= inv;
+        nz *= inv;
+        float nl = nx * lt->l[0] + ny * lt->l[1] + nz * lt->l[2];
+        float nh = nx * lt->h[0] + ny * lt->h[1] + nz * lt->h[2];
+        if (o->skip) store_skip(o->skip + i0 + k, z, depth[k], bits);
+        depth[k] = z;
+        shade[k] = sb_shade_terms(lt, nl, nh);
+        if (o->normals) {
+            float *dst = o->normals + 3 * (size_t)(i0 + k);
+            dst[0] = nx;
+            dst[1] = ny;
+            dst[2] = nz;
+        }
+    }
+}
+
+static void row_phong_f64(const sb_raster_job *job, const tri_setup *t, int j, int i0, int i1,
+                          row_out *o) {
+    const sb_wvert *a = t->v[0], *b = t->v[1], *c = t->v[2];
+    const sb_scene *sc = job->scene;
+    double yc = j + 0.5;
+    for (int i = i0; i < i1; ++i) {
+        double x = i + 0.5;
+        float z = (float)lerp3(t, a->z, b->z, c->z, x, yc);
+        if (!(z < o->depth[i])) {
+            if (o->skip) mark_lost(o->skip + i, z, o->depth[i]);
+            continue;
+        }
+        double nn[3], l2 = 0.0;
+        for (int q = 0; q < 3; ++q) {
+            nn[q] = lerp3(t, a->nd[q], b->nd[q], c->nd[q], x, yc);
+            l2 += nn[q] * nn[q];
+        }
+        uint8_t bits = t->flags;
+        if (l2 < 1e-6) bits |= SB_SKIP_NEAR_OPPOSITE;
+        if (l2 < 1e-12) {
+            const double *nd = phong_nearest(t, x, yc);
+            memcpy(nn, nd, sizeof nn);
+            l2 = 1.0;
+        }
+        double inv = 1.0 / sqrt(l2);
+        for (int q = 0; q < 3; ++q) nn[q] *= inv;
+        if (o->skip) store_skip(o->skip + i, z, o->depth[i], bits);
+        o->depth[i] = z;
+        o->shade[i] = (float)sb_shade_ref(sc, nn);
+        if (o->normals)
+            for (int q = 0; q < 3; ++q) o->normals[3 * (size_t)i + q] = (float)nn[q];
+    }
+}
+
+/* One row's EA data: the edge points and normals, left and right (SPEC §3). */
+typedef struct ea_row {
+    double xl, xr;
+    float nl[3], nr[3];
+    int skip_edges;
+} ea_row;
+
+typedef struct ea_tri {
+    ea_edge lng, s01, s12;
+} ea_tri;
+
+static double edge_x_at(const sb_wvert *a, const sb_wvert *b, double yc) {
+    double xa = a->X / 256.0, xb = b->X / 256.0, ya = a->Y / 256.0, yb = b->Y / 256.0;
+    return xa + (xb - xa) * ((yc - ya) / (yb - ya));
+}
+
+static void ea_row_setup(const tri_setup *t, ea_tri *et, int j, ea_row *r) {
+    double yc = j + 0.5;
+    int upper = 256 * (int64_t)j + 128 < t->v[1]->Y;
+    const sb_wvert *sa = upper ? t->v[0] : t->v[1], *sb = upper ? t->v[1] : t->v[2];
+    ea_edge *se = upper ? &et->s01 : &et->s12;
+    float nlong[3], nshort[3];
+    ea_edge_seek(&et->lng, j, nlong);
+    ea_edge_seek(se, j, nshort);
+    double xlong = edge_x_at(t->v[0], t->v[2], yc), xshort = edge_x_at(sa, sb, yc);
+    /* The point with the smaller x is the left one. */
+    int short_left = xshort < xlong;
+    r->xl = short_left ? xshort : xlong;
+    r->xr = short_left ? xlong : xshort;
+    memcpy(r->nl, short_left ? nshort : nlong, sizeof r->nl);
+    memcpy(r->nr, short_left ? nlong : nshort, sizeof r->nr);
+    r->skip_edges = et->lng.sl.skip || se->sl.skip;
+}
+
+/* The span: shade(slerp(Nl, Nr, s)), s = (xc - xl)/(xr - xl). N.L and N.H are
+ * sinusoids in the pixel index with the step w = theta/(xr - xl), so they follow the
+ * same Reinsch recurrence as the edges, restarted every SB_EA_SPAN_ANCHOR pixels. */
+typedef struct ea_span {
+    sb_slerp_d sl;
+    double a[3], b[3], dl[2], dr[2]; /* endpoint normals; their N.L and N.H */
+    double xl, inv_w;
+    float k;
+} ea_span;
+
+static void ea_span_init(ea_span *sp, const ea_row *r, const sb_light_f *lt) {
+    for (int q = 0; q < 3; ++q) {
+        sp->a[q] = r->nl[q];
+        sp->b[q] = r->nr[q];
+    }
+    sb_slerp_prepare(sp->a, sp->b, &sp->sl);
+    sp->xl = r->xl;
+    sp->inv_w = 1.0 / (r->xr - r->xl);
+    const float *v[2] = {lt->l, lt->h};
+    for (int p = 0; p < 2; ++p) {
+        sp->dl[p] = sp->a[0] * v[p][0] + sp->a[1] * v[p][1] + sp->a[2] * v[p][2];
+        sp->dr[p] = sp->b[0] * v[p][0] + sp->b[1] * v[p][1] + sp->b[2] * v[p][2];
+    }
+    double w = sp->sl.mode == SB_SLERP_SIN ? sp->sl.theta * sp->inv_w : 0.0;
+    double s = sin(0.5 * w);
+    sp->k = (float)(4.0 * s * s);
+}
+
+/* Recurrence state (value and difference) of N.L and N.H at pixel i. */
+static void ea_span_anchor(const ea_span *sp, int i, float d[2], float e[2]) {
+    double s0 = (i + 0.5 - sp->xl) * sp->inv_w, s1 = s0 + sp->inv_w, a0, b0, a1, b1;
+    sb_slerp_weights(&sp->sl, s0, &a0, &b0);
+    sb_slerp_weights(&sp->sl, s1, &a1, &b1);
+    for (int p = 0; p < 2; ++p) {
+        double f0 = a0 * sp->dl[p] + b0 * sp->dr[p], f1 = a1 * sp->dl[p] + b1 * sp->dr[p];
+        d[p] = (float)f0;
+        e[p] = (float)(f1 - f0);
+    }
+}
+
+static void ea_span_normal_anchor(const ea_span *sp, int i, float n[3], float e[3]) {
+    double s0 = (i + 0.5 - sp->xl) * sp->inv_w, s1 = s0 + sp->inv_w, a0, b0, a1, b1;
+    sb_slerp_weights(&sp->sl, s0, &a0, &b0);
+    sb_slerp_weights(&sp->sl, s1, &a1, &b1);
+    for (int q = 0; q < 3; ++q) {
+        double f0 = a0 * sp->a[q] + b0 * sp->b[q], f1 = a1 * sp->a[q] + b1 * sp->b[q];
+        n[q] = (float)f0;
+        e[q] = (float)(f1 - f0);
+    }
+}
+
+static void row_ea(const sb_raster_job *job, const tri_setup *t, ea_tri *et, int j, int i0,
+                   int i1, row_out *o) {
+    const sb_wvert *a = t->v[0], *b = t->v[1], *c = t->v[2];
+    const sb_light_f *lt = &job->light;
+    double yc = j + 0.5, xs = i0 + 0.5;
+    float z0 = (float)lerp3(t, a->z, b->z, c->z, xs, yc);
+    float dz = (float)(t->b1x * (b->z - a->z) + t->b2x * (c->z - a->z));
+    ea_row r;
+    ea_row_setup(t, et, j, &r);
+    ea_span sp;
+    ea_span_init(&sp, &r, lt);
+    uint8_t bits = (uint8_t)(t->flags | ((r.skip_edges || sp.sl.skip) ? SB_SKIP_NEAR_OPPOSITE : 0));
+    float *depth = o->depth, *shade = o->shade;
+    if (sp.sl.mode == SB_SLERP_NEAREST) {
+        /* Project rule beyond pi - 1e-3: the nearest endpoint. */
+        float shl = sb_shade_terms(lt, (float)sp.dl[0], (float)sp.dl[1]);
+        float shr = sb_shade_terms(lt, (float)sp.dr[0], (float)sp.dr[1]);
+        for (int i = i0; i < i1; ++i) {
+            float z = z0 + (float)(i - i0) * dz;
+            if (!(z < depth[i])) {
+                if (o->skip) mark_lost(o->skip + i, z, depth[i]);
+                continue;
+            }
+            int left = (i + 0.5 - sp.xl) * sp.inv_w < 0.5;
+            if (o->skip) store_skip(o->skip + i, z, depth[i], bits);
+            depth[i] = z;
+            shade[i] = left ? shl : shr;
+            if (o->normals)
+                memcpy(o->normals + 3 * (size_t)i, left ? r.nl : r.nr, 3 * sizeof(float));
+        }
+        return;
+    }
+    float d[2], e[2], kk = sp.k, nn[3], ne[3];
+    for (int i = i0; i < i1; ++i) {
+        if ((i - i0) % SB_EA_SPAN_ANCHOR == 0) {
+            ea_span_anchor(&sp, i, d, e);
+            if (o->normals) ea_span_normal_anchor(&sp, i, nn, ne);
+        }
+        float z = z0 + (float)(i - i0) * dz;
+        if (z < depth[i]) {
+            if (o->skip) store_skip(o->skip + i, z, depth[i], bits);
+            depth[i] = z;
+            shade[i] = sb_shade_terms(lt, d[0], d[1]);
+            if (o->normals) memcpy(o->normals + 3 * (size_t)i, nn, sizeof nn);
+        } else if (o->skip) {
+            mark_lost(o->skip + i, z, depth[i]);
+        }
+        for (int p = 0; p < 2; ++p) {
+            d[p] += e[p];
+            e[p] -= kk * d[p];
+        }
+        if (o->normals)
+            for (int q = 0; q < 3; ++q) {
+                nn[q] += ne[q];
+                ne[q] -= kk * nn[q];
+            }
+    }
+}
+
+/* ea-direct: seed eq. (4) evaluated per pixel in double, edges and span (SPEC §3). */
+static void row_ea_direct(const sb_raster_job *job, const tri_setup *t, ea_tri *et, int j,
+                          int i0, int i1, row_out *o) {
+    const sb_wvert *a = t->v[0], *b = t->v[1], *c = t->v[2];
+    double yc = j + 0.5;
+    int upper = 256 * (int64_t)j + 128 < t->v[1]->Y;
+    const sb_wvert *sa = upper ? t->v[0] : t->v[1], *sb = upper ? t->v[1] : t->v[2];
+    ea_edge *se = upper ? &et->s01 : &et->s12;
+    double nlong[3], nshort[3];
+    ea_edge_eval_d(&et->lng, j, nlong);
+    ea_edge_eval_d(se, j, nshort);
+    double xlong = edge_x_at(t->v[0], t->v[2], yc), xshort = edge_x_at(sa, sb, yc);
+    int short_left = xshort < xlong;
+    double xl = short_left ? xshort : xlong, xr = short_left ? xlong : xshort;
+    const double *nl = short_left ? nshort : nlong, *nr = short_left ? nlong : nshort;
+    sb_slerp_d sl;
+    sb_slerp_prepare(nl, nr, &sl);
+    uint8_t bits = (uint8_t)(t->flags | ((et->lng.sl.skip || se->sl.skip || sl.skip)
+                                             ? SB_SKIP_NEAR_OPPOSITE : 0));
+    double inv_w = 1.0 / (xr - xl);
+    for (int i = i0; i < i1; ++i) {
+        double x = i + 0.5;
+        float z = (float)lerp3(t, a->z, b->z, c->z, x, yc);
+        if (!(z < o->depth[i])) {
+            if (o->skip) mark_lost(o->skip + i, z, o->depth[i]);
+            continue;
+        }
+        double wa, wb, n[3];
+        sb_slerp_weights(&sl, (x - xl) * inv_w, &wa, &wb);
+        for (int q = 0; q < 3; ++q) n[q] = wa * nl[q] + wb * nr[q];
+        if (o->skip) store_skip(o->skip + i, z, o->depth[i], bits);
+        o->depth[i] = z;
+        o->shade[i] = (float)sb_shade_ref(job->scene, n);
+        if (o->normals)
+            for (int q = 0; q < 3; ++q) o->normals[3 * (size_t)i + q] = (float)n[q];
+    }
+}
+
+/* ------------------------------------------------------------ the triangle */
+
+static int thread_owns_row(int j, int index, int count) {
+    return (j / SB_ROW_BLOCK) % count == index;
+}
+
+static void raster_triangle(const sb_raster_job *job, const sb_tri *tri, int index, int count) {
+    const sb_soft *ctx = job->ctx;
+    const sb_wvert *v[3] = {&ctx->verts[tri->v[0]], &ctx->verts[tri->v[1]],
+                            &ctx->verts[tri->v[2]]};
+    /* Sort by y, top first (ties keep their order; SPEC §3 does not depend on it). */
+    if (v[1]->Y < v[0]->Y) { const sb_wvert *s = v[0]; v[0] = v[1]; v[1] = s; }
+    if (v[2]->Y < v[1]->Y) { const sb_wvert *s = v[1]; v[1] = v[2]; v[2] = s; }
+    if (v[1]->Y < v[0]->Y) { const sb_wvert *s = v[0]; v[0] = v[1]; v[1] = s; }
+    int H = ctx->height, W = ctx->width;
+    int64_t jb = ceil_div((int64_t)v[0]->Y - 128, 256), je = ceil_div((int64_t)v[2]->Y - 128, 256);
+    if (jb < 0) jb = 0;
+    if (je > H) je = H;
+    if (jb >= je) return;
+    /* Skip the triangle early when none of its rows is this thread's. */
+    if (count > 1 && je - jb <= SB_ROW_BLOCK) {
+        int mine = thread_owns_row((int)jb, index, count) || thread_owns_row((int)je - 1, index, count);
+        if (!mine) return;
+    }
+    tri_setup t;
+    memcpy(t.v, v, sizeof v);
+    t.flags = (uint8_t)tri->flags;
+    int64_t area2 = ((int64_t)v[1]->X - v[0]->X) * ((int64_t)v[2]->Y - v[0]->Y) -
+                    ((int64_t)v[2]->X - v[0]->X) * ((int64_t)v[1]->Y - v[0]->Y);
+    t.right_short = area2 > 0; /* V1 right of the long edge (y down) */
+    t.x0 = v[0]->X / 256.0;
+    t.y0 = v[0]->Y / 256.0;
+    double x1 = v[1]->X / 256.0 - t.x0, y1 = v[1]->Y / 256.0 - t.y0;
+    double x2 = v[2]->X / 256.0 - t.x0, y2 = v[2]->Y / 256.0 - t.y0;
+    double det = x1 * y2 - x2 * y1; /* nonzero: zero-area triangles were dropped */
+    t.b1x = y2 / det;
+    t.b1y = -x2 / det;
+    t.b2x = -y1 / det;
+    t.b2y = x1 / det;
+
+    ea_tri et;
+    int is_ea = job->interp == SB_INTERP_EA || job->interp == SB_INTERP_EA_DIRECT;
+    if (is_ea) {
+        ea_edge_init(&et.lng, v[0], v[2]);
+        if (v[1]->Y > v[0]->Y) ea_edge_init(&et.s01, v[0], v[1]);
+        if (v[2]->Y > v[1]->Y) ea_edge_init(&et.s12, v[1], v[2]);
+    }
+    int jm = (int)ceil_div((int64_t)v[1]->Y - 128, 256); /* rows below use V1->V2 */
+    edge_x el, er;
+    int j = (int)jb;
+    while (j < je) {
+        /* Jump to this thread's next block. */
+        if (!thread_owns_row(j, index, count)) {
+            j = (j / SB_ROW_BLOCK + 1) * SB_ROW_BLOCK;
+            continue;
+        }
+        int block_end = (j / SB_ROW_BLOCK + 1) * SB_ROW_BLOCK;
+        if (block_end > je) block_end = (int)je;
+        /* Within a block, walk the two edges incrementally; re-init at V1's row. */
+        int seg_end = (j < jm && jm < block_end) ? jm : block_end;
+        for (;;) {
+            const sb_wvert *sa = j < jm ? v[0] : v[1], *sb = j < jm ? v[1] : v[2];
+            const sb_wvert *la = t.right_short ? v[0] : sa, *lb = t.right_short ? v[2] : sb;
+            const sb_wvert *ra = t.right_short ? sa : v[0], *rb = t.right_short ? sb : v[2];
+            edge_x_init(&el, la, lb, j);
+            edge_x_init(&er, ra, rb, j);
+            for (; j < seg_end; ++j) {
+                int64_t i0 = edge_x_ceil(&el), i1 = edge_x_ceil(&er);
+                edge_x_step(&el);
+                edge_x_step(&er);
+                if (i0 < 0) i0 = 0;
+                if (i1 > W) i1 = W;
+                if (i0 >= i1) continue;
+                size_t row = (size_t)j * W;
+                row_out o = {ctx->shade + row, ctx->depth + row,
+                             ctx->normals ? ctx->normals + 3 * row : NULL,
+                             ctx->skip ? ctx->skip + row : NULL};
+                if (!(job->flags & SB_SOFT_NORMALS)) o.normals = NULL;
+                if (!(job->flags & SB_SOFT_SKIP)) o.skip = NULL;
+                switch (job->interp) {
+                case SB_INTERP_GOURAUD: row_gouraud(job, &t, j, (int)i0, (int)i1, &o); break;
+                case SB_INTERP_PHONG: row_phong(job, &t, j, (int)i0, (int)i1, &o); break;
+                case SB_INTERP_PHONG_F64: row_phong_f64(job, &t, j, (int)i0, (int)i1, &o); break;
+                case SB_INTERP_EA: row_ea(job, &t, &et, j, (int)i0, (int)i1, &o); break;
+                case SB_INTERP_EA_DIRECT: row_ea_direct(job, &t, &et, j, (int)i0, (int)i1, &o); break;
+                default: break;
+                }
+            }
+            if (j >= block_end) break;
+            seg_end = block_end;
+        }
+    }
+}
+
+void sb_raster_rows(const sb_raster_job *job, int index, int count) {
+    sb_soft *ctx = job->ctx;
+    int W = ctx->width, H = ctx->height;
+    for (int jb = index * SB_ROW_BLOCK; jb < H; jb += count * SB_ROW_BLOCK) {
+        int rows = H - jb < SB_ROW_BLOCK ? H - jb : SB_ROW_BLOCK;
+        size_t first = (size_t)jb * W, n = (size_t)rows * W;
+        for (size_t i = 0; i < n; ++i) ctx->depth[first + i] = 1.0f;
+        if (job->flags & SB_SOFT_SKIP) memset(ctx->skip + first, 0, n);
+    }
+    for (size_t i = 0; i < ctx->tri_count; ++i) raster_triangle(job, &ctx->tris[i], index, count);
+}

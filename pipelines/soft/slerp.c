@@ -1,0 +1,56 @@
+/* Stable slerp (SPEC §3; seed eq. (4)):
+ *   slerp(a, b, t) = sin((1-t) theta)/sin theta a + sin(t theta)/sin theta b,
+ * theta = 2 atan2(|a-b|, |a+b|), never acos of a dot product.
+ * Project rules: below SB_THETA_LERP it is (1-t) a + t b (no division by a vanishing
+ * sin theta); beyond SB_THETA_DEFINED (pi - 1e-3), where the plane of rotation is not
+ * defined by the data, it is the nearest endpoint: a for t < 1/2, else b. That is
+ * finite and unit length, and the Vulkan shaders apply the same rule. */
+#include <math.h>
+
+#include "soft_internal.h"
+
+double sb_angle_ref(const double a[3], const double b[3]) {
+    double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+    double s[3] = {a[0] + b[0], a[1] + b[1], a[2] + b[2]};
+    return 2.0 * atan2(sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]),
+                       sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]));
+}
+
+void sb_slerp_prepare(const double a[3], const double b[3], sb_slerp_d *out) {
+    double theta = sb_angle_ref(a, b);
+    out->theta = theta;
+    out->skip = theta > SB_THETA_SKIP;
+    out->inv_sin = 0.0;
+    if (theta > SB_THETA_DEFINED) {
+        out->mode = SB_SLERP_NEAREST;
+    } else if (theta < SB_THETA_LERP) {
+        out->mode = SB_SLERP_LERP;
+    } else {
+        out->mode = SB_SLERP_SIN;
+        out->inv_sin = 1.0 / sin(theta);
+    }
+}
+
+void sb_slerp_weights(const sb_slerp_d *s, double t, double *wa, double *wb) {
+    switch (s->mode) {
+    case SB_SLERP_NEAREST:
+        *wa = t < 0.5 ? 1.0 : 0.0;
+        *wb = 1.0 - *wa;
+        break;
+    case SB_SLERP_LERP:
+        *wa = 1.0 - t;
+        *wb = t;
+        break;
+    default:
+        *wa = sin((1.0 - t) * s->theta) * s->inv_sin;
+        *wb = sin(t * s->theta) * s->inv_sin;
+    }
+}
+
+void sb_slerp_ref(const double a[3], const double b[3], double t, double out[3]) {
+    sb_slerp_d s;
+    double wa, wb;
+    sb_slerp_prepare(a, b, &s);
+    sb_slerp_weights(&s, t, &wa, &wb);
+    for (int i = 0; i < 3; ++i) out[i] = wa * a[i] + wb * b[i];
+}

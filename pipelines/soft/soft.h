@@ -1,0 +1,79 @@
+/* pipelines/soft/soft.h: the C software pipeline (SPEC §1-§3). C11, no Vulkan.
+ *
+ * One context owns every buffer; a frame of the same size reuses them, so the
+ * timed loop allocates nothing. The context is not thread-safe; it runs its own
+ * worker threads (sb_soft_set_threads).
+ */
+#ifndef SB_SOFT_H
+#define SB_SOFT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "../scene.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct sb_soft sb_soft;
+
+/* Flags for sb_soft_render. */
+enum {
+    SB_SOFT_NORMALS = 1u << 0, /* also write the interpolated unit normal per pixel */
+    SB_SOFT_SKIP = 1u << 1     /* also write the SB_SKIP_* mask per pixel */
+};
+
+/* Bits of the skip mask: pixels that comparisons skip (SPEC §1, §3). */
+enum {
+    SB_SKIP_DEPTH_TIE = 1u << 0,     /* the winner has a competitor within 1e-4 in depth */
+    SB_SKIP_NEAR_OPPOSITE = 1u << 1, /* a slerp has theta > pi - 2e-3 (ea), or the phong
+                                        lerp is shorter than 1e-3 */
+    SB_SKIP_CLIPPED = 1u << 2        /* drawn by a triangle clipped at the near plane */
+};
+
+typedef enum sb_status {
+    SB_OK = 0,
+    SB_ERR_NOMEM = 1,
+    SB_ERR_SIZE = 2,  /* width or height out of range */
+    SB_ERR_SCENE = 3  /* singular model-view or similar */
+} sb_status;
+
+typedef struct sb_soft_frame {
+    int width, height;
+    const float *shade;      /* W*H, unclamped; 0 where uncovered */
+    const uint8_t *covered;  /* W*H, 1 or 0 */
+    const float *depth;      /* W*H, window z; 1.0 where uncovered */
+    const float *normals;    /* 3*W*H with SB_SOFT_NORMALS, else NULL */
+    const uint8_t *skip;     /* W*H with SB_SOFT_SKIP, else NULL */
+    size_t triangles_in;     /* triangles submitted */
+    size_t triangles_drawn;  /* after culling, clipping and zero-area removal */
+} sb_soft_frame;
+
+sb_soft *sb_soft_create(void);
+void sb_soft_destroy(sb_soft *ctx);
+/* Caps the worker threads (>= 1); 0 means all cores. */
+void sb_soft_set_threads(sb_soft *ctx, int threads);
+int sb_soft_threads(const sb_soft *ctx);
+
+/* Renders one frame (transform, clip, raster, shade) into the context's buffers. */
+sb_status sb_soft_render(sb_soft *ctx, const sb_scene *scene, sb_interp interp, int width,
+                         int height, unsigned flags);
+/* Resolves coverage (and zeroes uncovered pixels) of the last frame; outside the timed
+ * region. The pointers stay valid until the next render or destroy. */
+void sb_soft_get_frame(sb_soft *ctx, sb_soft_frame *out);
+
+/* The SIMD level the span loops run at ("avx2" or "scalar"). */
+const char *sb_soft_simd_level(void);
+
+/* The lighting function of SPEC §2 in double, for tests and references. */
+double sb_shade_ref(const sb_scene *scene, const double n[3]);
+/* Stable slerp (SPEC §3) in double, with the project rule beyond pi - 1e-3. */
+void sb_slerp_ref(const double a[3], const double b[3], double t, double out[3]);
+/* Angle between two unit vectors, 2 atan2(|a-b|, |a+b|). */
+double sb_angle_ref(const double a[3], const double b[3]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,113 @@
+/* pipelines/soft/soft_internal.h: what the soft path's files share (not its API). */
+#ifndef SB_SOFT_INTERNAL_H
+#define SB_SOFT_INTERNAL_H
+
+#include <math.h>
+#include <pthread.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "soft.h"
+
+#define SB_PI 3.14159265358979323846
+/* SPEC §3: slerp is defined for theta <= pi - 1e-3; checks skip theta > pi - 2e-3. */
+#define SB_THETA_DEFINED (SB_PI - 1e-3)
+#define SB_THETA_SKIP (SB_PI - 2e-3)
+/* Below this angle slerp is evaluated as (1-t)a + tb: the error is O(theta^2). */
+#define SB_THETA_LERP 1e-9
+/* SPEC §1: fragments whose depths lie within this of each other may resolve either way
+ * on lavapipe, so comparisons skip them. */
+#define SB_DEPTH_TIE 1e-4f
+
+/* Lighting in the form the span loops use (SPEC §2). */
+typedef struct sb_light_f {
+    float ka, kd, ks, shininess;
+    float l[3], h[3];
+    int use_kd, use_ks; /* a term whose coefficient is 0 is not computed */
+} sb_light_f;
+
+void sb_light_setup(const sb_scene *scene, sb_light_f *out);
+
+static inline float sb_shade_terms(const sb_light_f *lt, float nl, float nh);
+
+/* A window-space vertex after the transform stages and snapping. */
+typedef struct sb_wvert {
+    int32_t X, Y;  /* window position in 1/256 px (SPEC §1) */
+    float z;       /* window depth */
+    float shade;   /* the vertex shade, for gouraud */
+    float n[3];    /* unit eye-space normal */
+    double nd[3];  /* the same in double, for the double references */
+} sb_wvert;
+
+/* A triangle ready to rasterize: indices into the window vertices. */
+typedef struct sb_tri {
+    uint32_t v[3];
+    uint32_t flags; /* SB_SKIP_CLIPPED when made by clipping */
+} sb_tri;
+
+typedef struct sb_band_job sb_band_job;
+
+struct sb_soft {
+    int threads_cap;     /* 0: all cores */
+    int threads;         /* threads in use */
+    int width, height;
+    size_t pixel_cap;
+    float *shade, *depth, *normals;
+    uint8_t *covered, *skip;
+    size_t normals_cap;
+    /* geometry, reused across frames */
+    sb_wvert *verts;
+    size_t vert_count, vert_cap;
+    uint8_t *outcode;    /* per source vertex: bit0 behind near plane, bit1 outside guard band */
+    double *clip;        /* per source vertex clip coordinates, 4 each */
+    size_t src_cap;
+    sb_tri *tris;
+    size_t tri_count, tri_cap;
+    size_t triangles_in;
+    /* the worker pool */
+    pthread_t *workers;
+    int worker_count;
+    pthread_mutex_t mutex;
+    pthread_cond_t wake, done;
+    unsigned generation;
+    int pending;
+    int quit;
+    unsigned last_flags;
+    const struct sb_raster_job *job;
+};
+
+/* The rasterizer's job for one frame (raster.c). */
+typedef struct sb_raster_job {
+    sb_soft *ctx;
+    const sb_scene *scene;
+    sb_interp interp;
+    unsigned flags;
+    sb_light_f light;
+    int thread_count;
+} sb_raster_job;
+
+/* Rasterizes every triangle on the rows that belong to thread `index` of `count`
+ * (blocks of SB_ROW_BLOCK rows, interleaved), and clears those rows first. */
+#define SB_ROW_BLOCK 16
+void sb_raster_rows(const sb_raster_job *job, int index, int count);
+
+/* Stable slerp pieces shared by the span loops (slerp.c). */
+typedef struct sb_slerp_d {
+    double theta, inv_sin; /* inv_sin = 1/sin(theta); 0 in the lerp and nearest modes */
+    int mode;              /* SB_SLERP_SIN, SB_SLERP_LERP or SB_SLERP_NEAREST */
+    int skip;              /* theta > SB_THETA_SKIP */
+} sb_slerp_d;
+enum { SB_SLERP_SIN = 0, SB_SLERP_LERP = 1, SB_SLERP_NEAREST = 2 };
+
+void sb_slerp_prepare(const double a[3], const double b[3], sb_slerp_d *out);
+/* Weights (wa, wb) so that slerp(a, b, t) = wa a + wb b. */
+void sb_slerp_weights(const sb_slerp_d *s, double t, double *wa, double *wb);
+
+static inline float sb_shade_terms(const sb_light_f *lt, float nl, float nh) {
+    float v = lt->ka;
+    if (lt->use_kd) v += lt->kd * (nl > 0.0f ? nl : 0.0f);
+    if (lt->use_ks && nh > 0.0f) v += lt->ks * powf(nh, lt->shininess);
+    return v;
+}
+
+#endif
