@@ -312,7 +312,7 @@ def fig_scaling(cells: pd.DataFrame, scene: str, out: Path, rep: Report,
         panels.append((at, "triangles", at["resolution"].iloc[0]))
     if data["pixels"].nunique() > 1:
         at = data[data["triangles"] == tri]
-        panels.append((at, "pixels", f"{level_str(at['mesh_level'].iloc[0])}, {tri} triangles"))
+        panels.append((at, "pixels", f"{level_str(at['mesh_level'].iloc[0])}, {int(tri)} triangles"))
     if not panels:
         return None
     fig, axes = plt.subplots(1, len(panels), figsize=(5.5 * len(panels), 4.2), squeeze=False,
