@@ -12,6 +12,7 @@ endif()
 
 option(SB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SB_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(SB_TESTS "Build the tests" ON)
 
 # No -ffast-math anywhere: it assumes no NaN or Inf, which would hide exactly the
 # faults the hard-case suite looks for.
@@ -43,5 +44,7 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/pipelines/vulkan/CMakeLists.txt)
 endif()
 add_subdirectory(bench)
 
-enable_testing()
-add_subdirectory(tests)
+if(SB_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

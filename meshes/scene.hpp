@@ -36,6 +36,15 @@ struct MeshData {
     std::vector<std::string> warnings;
 };
 
+// The camera as the file gives it; the projection of a fovy_deg camera depends on W/H.
+struct CameraSpec {
+    sb_camera_kind kind = SB_CAMERA_PERSPECTIVE;
+    std::array<double, 3> eye{}, target{}, up{0.0, 1.0, 0.0};
+    bool fovy = false;
+    double fovy_deg = 45.0, near = 0.1, far = 100.0;
+    std::array<double, 6> frustum{}; // l r b t n f
+};
+
 struct Scene {
     std::string path;  // the scene file
     std::string name;
@@ -43,6 +52,7 @@ struct Scene {
     std::vector<MeshData> meshes;
     std::vector<sb_mesh> views;
     std::array<double, 3> light_world{}; // as given (eye space for screen cameras)
+    CameraSpec camera;
 
     // Re-points desc.meshes at meshes' storage; call after changing meshes.
     void refresh();

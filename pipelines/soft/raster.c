@@ -421,7 +421,7 @@ static void row_ea(const sb_raster_job *job, const tri_setup *t, ea_tri *et, int
         }
         return;
     }
-    float d[2], e[2], kk = sp.k, nn[3], ne[3];
+    float d[2] = {0, 0}, e[2] = {0, 0}, kk = sp.k, nn[3] = {0, 0, 0}, ne[3] = {0, 0, 0};
     for (int i = i0; i < i1; ++i) {
         if ((i - i0) % SB_EA_SPAN_ANCHOR == 0) {
             ea_span_anchor(&sp, i, d, e);

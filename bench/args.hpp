@@ -1,0 +1,31 @@
+// bench/args.hpp: a small option parser for the subcommands (--key value, --flag).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+
+#include "runner.hpp"
+
+namespace sb {
+
+class Args {
+  public:
+    // flags: options without a value; values: options with one. Throws RunError(2) on an
+    // unknown option or a missing value. argv[0] is the subcommand's name.
+    Args(int argc, char **argv, const std::set<std::string> &flags, const std::set<std::string> &values);
+    bool has(const std::string &key) const { return seen_.count(key) != 0; }
+    std::optional<std::string> get(const std::string &key) const;
+    std::string need(const std::string &key) const;
+    // An integer option in [lo, hi]; the default when absent.
+    int get_int(const std::string &key, int fallback, int lo, int hi) const;
+    const std::string &command() const { return command_; }
+
+  private:
+    std::string command_;
+    std::map<std::string, std::string> values_;
+    std::set<std::string> seen_;
+};
+
+} // namespace sb

@@ -1,0 +1,39 @@
+// bench/image_io.hpp: the images a run writes and reads (SPEC §5): 8-bit PNG, float32 NPY.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "soft.h"
+
+namespace sb {
+
+// One rendered frame on the host, from either backend.
+struct Image {
+    int width = 0, height = 0;
+    std::vector<float> shade;     // unclamped; 0 where uncovered
+    std::vector<uint8_t> covered; // 1 or 0
+    std::vector<float> normals;   // 3 per pixel, or empty
+    std::vector<uint8_t> skip;    // SB_SKIP_* bits (soft only), or empty
+};
+
+Image image_from_soft(const sb_soft_frame &f);
+
+// floor(255 clamp(shade, 0, 1) + 1/2), linear (SPEC §5).
+uint8_t shade_to_8bit(float shade);
+
+// Each throws std::runtime_error("PATH: reason") on failure.
+void write_png_gray(const std::string &path, const Image &img);
+void write_npy(const std::string &path, const float *data, const std::vector<size_t> &shape);
+// PREFIX.png, PREFIX.npy (H, W, 2) and, with normals, PREFIX.normals.npy (H, W, 3).
+void write_render_outputs(const std::string &prefix, const Image &img, bool normals);
+
+struct NpyArray {
+    std::vector<size_t> shape;
+    std::vector<float> data;
+};
+// Little-endian float32 C-order only; throws std::runtime_error naming the file otherwise.
+NpyArray read_npy(const std::string &path);
+
+} // namespace sb

@@ -1,0 +1,397 @@
+// Scene files (SPEC §4): TOML -> sb::Scene, validated, every fault one line "FILE: fault".
+#include "scene.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "mesh_io.hpp"
+#include "stages.h"
+
+namespace sb {
+namespace {
+
+using Path = std::string; // a key path for messages, e.g. "mesh[2].normals[5]"
+
+class Parser {
+  public:
+    explicit Parser(std::string file) : file_(std::move(file)) {}
+
+    [[noreturn]] void fail(const Path &where, const std::string &what) const {
+        throw InputError(file_ + ": " + (where.empty() ? "" : where + ": ") + what);
+    }
+
+    // Rejects keys of `t` not in `allowed`.
+    void keys(const toml::table &t, const Path &where, std::initializer_list<const char *> allowed) const {
+        std::set<std::string> ok(allowed.begin(), allowed.end());
+        for (auto &&[k, v] : t) {
+            (void)v;
+            if (!ok.count(std::string(k.str())))
+                fail(where, "unknown key '" + std::string(k.str()) + "'");
+        }
+    }
+
+    static Path join(const Path &where, const std::string &key) {
+        return where.empty() ? key : where + "." + key;
+    }
+
+    const toml::table *table(const toml::table &t, const Path &where, const char *key,
+                             bool required) const {
+        const toml::node *n = t.get(key);
+        if (!n) {
+            if (required) fail(where, std::string("missing [") + join(where, key) + "]");
+            return nullptr;
+        }
+        if (!n->is_table()) fail(join(where, key), "expected a table");
+        return n->as_table();
+    }
+
+    // A real number; TOML integers are accepted (SPEC §4).
+    double real(const toml::node &n, const Path &where) const {
+        double v;
+        if (auto i = n.as_integer()) v = double(i->get());
+        else if (auto f = n.as_floating_point()) v = f->get();
+        else fail(where, "expected a number, got " + type_name(n));
+        if (!std::isfinite(v)) fail(where, "value is not finite");
+        return v;
+    }
+
+    std::optional<double> opt_real(const toml::table &t, const Path &where, const char *key) const {
+        const toml::node *n = t.get(key);
+        if (!n) return std::nullopt;
+        return real(*n, join(where, key));
+    }
+
+    double req_real(const toml::table &t, const Path &where, const char *key) const {
+        const toml::node *n = t.get(key);
+        if (!n) fail(where, std::string("missing key '") + key + "'");
+        return real(*n, join(where, key));
+    }
+
+    std::optional<std::string> opt_string(const toml::table &t, const Path &where, const char *key) const {
+        const toml::node *n = t.get(key);
+        if (!n) return std::nullopt;
+        if (!n->is_string()) fail(join(where, key), "expected a string, got " + type_name(*n));
+        return n->as_string()->get();
+    }
+
+    std::optional<int64_t> opt_int(const toml::table &t, const Path &where, const char *key) const {
+        const toml::node *n = t.get(key);
+        if (!n) return std::nullopt;
+        if (!n->is_integer()) fail(join(where, key), "expected an integer, got " + type_name(*n));
+        return n->as_integer()->get();
+    }
+
+    const toml::array &array(const toml::node &n, const Path &where) const {
+        if (!n.is_array()) fail(where, "expected an array, got " + type_name(n));
+        return *n.as_array();
+    }
+
+    template <size_t N> std::array<double, N> vec(const toml::node &n, const Path &where) const {
+        const toml::array &a = array(n, where);
+        if (a.size() != N)
+            fail(where, "expected " + std::to_string(N) + " numbers, got " + std::to_string(a.size()));
+        std::array<double, N> v{};
+        for (size_t i = 0; i < N; ++i) v[i] = real(a[i], where + "[" + std::to_string(i) + "]");
+        return v;
+    }
+
+    template <size_t N>
+    std::optional<std::array<double, N>> opt_vec(const toml::table &t, const Path &where, const char *key) const {
+        const toml::node *n = t.get(key);
+        if (!n) return std::nullopt;
+        return vec<N>(*n, join(where, key));
+    }
+
+    static std::string type_name(const toml::node &n) {
+        switch (n.type()) {
+        case toml::node_type::table: return "a table";
+        case toml::node_type::array: return "an array";
+        case toml::node_type::string: return "a string";
+        case toml::node_type::integer: return "an integer";
+        case toml::node_type::floating_point: return "a float";
+        case toml::node_type::boolean: return "a boolean";
+        default: return "a date or time";
+        }
+    }
+
+    const std::string &file() const { return file_; }
+
+  private:
+    std::string file_;
+};
+
+std::string folder_of(const std::string &path) {
+    size_t slash = path.find_last_of('/');
+    return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+}
+
+std::string resolve(const std::string &base_dir, const std::string &p) {
+    if (!p.empty() && p[0] == '/') return p;
+    return base_dir + "/" + p;
+}
+
+void parse_camera(const Parser &P, const toml::table *t, CameraSpec &cam) {
+    if (!t) P.fail("", "missing [camera]");
+    auto kind = P.opt_string(*t, "camera", "kind").value_or("perspective");
+    if (kind == "screen") {
+        P.keys(*t, "camera", {"kind"});
+        cam.kind = SB_CAMERA_SCREEN;
+        return;
+    }
+    if (kind != "perspective")
+        P.fail("camera.kind", "unknown camera kind '" + kind + "' (perspective or screen)");
+    P.keys(*t, "camera", {"kind", "eye", "target", "up", "frustum", "fovy_deg", "near", "far"});
+    cam.kind = SB_CAMERA_PERSPECTIVE;
+    auto eye = P.opt_vec<3>(*t, "camera", "eye"), target = P.opt_vec<3>(*t, "camera", "target");
+    if (!eye) P.fail("camera", "missing key 'eye'");
+    if (!target) P.fail("camera", "missing key 'target'");
+    cam.eye = *eye;
+    cam.target = *target;
+    cam.up = P.opt_vec<3>(*t, "camera", "up").value_or(std::array<double, 3>{0, 1, 0});
+    double m[16];
+    if (sb_mat_lookat(m, cam.eye.data(), cam.target.data(), cam.up.data()))
+        P.fail("camera", "eye equals target, or up is parallel to the view direction");
+    auto fr = P.opt_vec<6>(*t, "camera", "frustum");
+    auto fovy = P.opt_real(*t, "camera", "fovy_deg");
+    if (fr && fovy) P.fail("camera", "give either frustum or fovy_deg, not both");
+    if (fr) {
+        if (t->get("near") || t->get("far")) P.fail("camera", "near and far go with fovy_deg; frustum holds n and f");
+        cam.frustum = *fr;
+        auto [l, r, b, tp, n, f] = *fr;
+        if (!(l < r) || !(b < tp)) P.fail("camera.frustum", "needs l < r and b < t");
+        if (!(0 < n && n < f)) P.fail("camera.frustum", "needs 0 < n < f");
+        return;
+    }
+    if (!fovy) P.fail("camera", "missing key 'frustum' or 'fovy_deg'");
+    cam.fovy = true;
+    cam.fovy_deg = *fovy;
+    cam.near = P.opt_real(*t, "camera", "near").value_or(0.1);
+    cam.far = P.opt_real(*t, "camera", "far").value_or(100.0);
+    if (!(cam.fovy_deg > 0 && cam.fovy_deg < 180)) P.fail("camera.fovy_deg", "must lie in (0, 180)");
+    if (!(0 < cam.near && cam.near < cam.far)) P.fail("camera", "needs 0 < near < far");
+}
+
+std::array<double, 16> parse_transform(const Parser &P, const toml::table &mesh, const Path &where) {
+    std::array<double, 16> m{};
+    double scale[3] = {1, 1, 1}, rot[3] = {0, 0, 0}, tr[3] = {0, 0, 0};
+    if (const toml::table *t = P.table(mesh, where, "transform", false)) {
+        Path w = where + ".transform";
+        P.keys(*t, w, {"translate", "scale", "rotate_deg"});
+        if (auto v = P.opt_vec<3>(*t, w, "translate")) std::copy(v->begin(), v->end(), tr);
+        if (const toml::node *n = t->get("scale")) {
+            if (n->is_array()) {
+                auto v = P.vec<3>(*n, w + ".scale");
+                std::copy(v.begin(), v.end(), scale);
+            } else {
+                scale[0] = scale[1] = scale[2] = P.real(*n, w + ".scale");
+            }
+            if (scale[0] * scale[1] * scale[2] == 0.0) P.fail(w + ".scale", "a zero scale makes the normals undefined");
+        }
+        if (auto v = P.opt_vec<3>(*t, w, "rotate_deg")) std::copy(v->begin(), v->end(), rot);
+    }
+    sb_mat_model(m.data(), scale, rot, tr);
+    return m;
+}
+
+void parse_inline(const Parser &P, const toml::table &t, const Path &where, MeshData &md) {
+    const toml::node *vn = t.get("vertices"), *nn = t.get("normals"), *tn = t.get("triangles");
+    if (!vn) P.fail(where, "missing key 'vertices'");
+    if (!nn) P.fail(where, "missing key 'normals'");
+    if (!tn) P.fail(where, "missing key 'triangles'");
+    const toml::array &va = P.array(*vn, where + ".vertices");
+    const toml::array &na = P.array(*nn, where + ".normals");
+    const toml::array &ta = P.array(*tn, where + ".triangles");
+    if (na.size() != va.size())
+        P.fail(where, "normals has " + std::to_string(na.size()) + " entries for " +
+                          std::to_string(va.size()) + " vertices");
+    for (size_t i = 0; i < va.size(); ++i) {
+        auto p = P.vec<3>(va[i], where + ".vertices[" + std::to_string(i) + "]");
+        auto n = P.vec<3>(na[i], where + ".normals[" + std::to_string(i) + "]");
+        double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        if (!(l > 1e-12) || !std::isfinite(l))
+            P.fail(where + ".normals[" + std::to_string(i) + "]", "zero-length normal");
+        for (int k = 0; k < 3; ++k) {
+            md.positions.push_back(p[k]);
+            md.normals.push_back(n[k] / l); // normalized on load (SPEC §4)
+        }
+    }
+    for (size_t i = 0; i < ta.size(); ++i) {
+        Path w = where + ".triangles[" + std::to_string(i) + "]";
+        const toml::array &tri = P.array(ta[i], w);
+        if (tri.size() != 3) P.fail(w, "expected 3 indices, got " + std::to_string(tri.size()));
+        for (size_t k = 0; k < 3; ++k) {
+            if (!tri[k].is_integer()) P.fail(w, "expected integer indices, got " + Parser::type_name(tri[k]));
+            int64_t ix = tri[k].as_integer()->get();
+            if (ix < 0 || ix >= int64_t(va.size()))
+                P.fail(w, "index " + std::to_string(ix) + " out of range (" + std::to_string(va.size()) + " vertices)");
+            md.indices.push_back(uint32_t(ix));
+        }
+    }
+    md.source = "inline";
+}
+
+MeshData parse_mesh(const Parser &P, const toml::table &t, const Path &where,
+                    const std::string &dir, const SceneOptions &opt) {
+    P.keys(t, where, {"vertices", "normals", "triangles", "file", "generator", "level",
+                      "transform", "crease_deg"});
+    bool has_inline = t.get("vertices") || t.get("normals") || t.get("triangles");
+    auto file = P.opt_string(t, where, "file");
+    auto gen = P.opt_string(t, where, "generator");
+    if (int(has_inline) + int(bool(file)) + int(bool(gen)) != 1)
+        P.fail(where, "needs exactly one of: vertices/normals/triangles, file, generator");
+    MeshOptions mo;
+    mo.context = P.file();
+    if (auto c = P.opt_real(t, where, "crease_deg")) {
+        if (!file) P.fail(where + ".crease_deg", "applies to file meshes only");
+        if (!(*c >= 0 && *c <= 180)) P.fail(where + ".crease_deg", "must lie in [0, 180]");
+        mo.crease_deg = *c;
+    }
+    auto level = P.opt_int(t, where, "level");
+    if (level && !gen) P.fail(where + ".level", "applies to generator meshes only");
+    MeshData md;
+    if (has_inline) {
+        parse_inline(P, t, where, md);
+    } else if (file) {
+        md = load_mesh_file(resolve(dir, *file), mo);
+    } else {
+        int lv = int(opt.level ? *opt.level : level ? *level : -1);
+        if (lv < 0) P.fail(where, "generator '" + *gen + "' needs a level >= 0");
+        md = generate_mesh(*gen, lv, mo);
+        md.level = lv;
+    }
+    md.model = parse_transform(P, t, where);
+    double nm[9];
+    if (sb_mat_normal(nm, md.model.data())) P.fail(where + ".transform", "the transform is singular");
+    return md;
+}
+
+} // namespace
+
+void Scene::refresh() {
+    views.clear();
+    for (MeshData &m : meshes) {
+        sb_mesh v{};
+        v.positions = m.positions.data();
+        v.normals = m.normals.data();
+        v.vertex_count = m.positions.size() / 3;
+        v.indices = m.indices.data();
+        v.triangle_count = m.indices.size() / 3;
+        std::copy(m.model.begin(), m.model.end(), v.model);
+        views.push_back(v);
+    }
+    desc.meshes = views.data();
+    desc.mesh_count = views.size();
+}
+
+size_t Scene::triangle_count() const {
+    size_t n = 0;
+    for (const MeshData &m : meshes) n += m.indices.size() / 3;
+    return n;
+}
+
+std::optional<int> Scene::level() const {
+    for (const MeshData &m : meshes)
+        if (m.level) return m.level;
+    return std::nullopt;
+}
+
+bool Scene::has_generator() const { return level().has_value(); }
+
+void set_viewport_aspect(Scene &s, int width, int height) {
+    const CameraSpec &c = s.camera;
+    if (c.kind == SB_CAMERA_SCREEN) return;
+    double l, r, b, t, n, f;
+    if (c.fovy) {
+        n = c.near;
+        f = c.far;
+        t = n * std::tan(c.fovy_deg * M_PI / 360.0);
+        b = -t;
+        r = t * double(width) / double(height);
+        l = -r;
+    } else {
+        l = c.frustum[0], r = c.frustum[1], b = c.frustum[2], t = c.frustum[3], n = c.frustum[4], f = c.frustum[5];
+    }
+    sb_mat_frustum(s.desc.camera.proj, l, r, b, t, n, f);
+}
+
+Scene load_scene(const std::string &path, const SceneOptions &opt) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path + ": cannot open the scene file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (in.bad()) throw InputError(path + ": cannot read the scene file");
+    Parser P(path);
+    toml::table root;
+    try {
+        root = toml::parse(ss.str(), path);
+    } catch (const toml::parse_error &e) {
+        const auto &src = e.source();
+        throw InputError(path + ":" + std::to_string(src.begin.line) + ":" +
+                         std::to_string(src.begin.column) + ": TOML syntax: " + std::string(e.description()));
+    }
+    P.keys(root, "", {"name", "cull", "camera", "light", "material", "mesh"});
+    Scene s;
+    s.path = path;
+    std::string stem = path.substr(path.find_last_of('/') + 1);
+    s.name = P.opt_string(root, "", "name").value_or(stem.substr(0, stem.rfind('.')));
+    auto cull = P.opt_string(root, "", "cull").value_or("back");
+    if (cull == "back") s.desc.cull = SB_CULL_BACK;
+    else if (cull == "none") s.desc.cull = SB_CULL_NONE;
+    else P.fail("cull", "unknown cull mode '" + cull + "' (back or none)");
+
+    parse_camera(P, P.table(root, "", "camera", true), s.camera);
+    s.desc.camera.kind = s.camera.kind;
+    sb_mat_identity(s.desc.camera.view);
+    sb_mat_identity(s.desc.camera.proj);
+    if (s.camera.kind == SB_CAMERA_PERSPECTIVE)
+        sb_mat_lookat(s.desc.camera.view, s.camera.eye.data(), s.camera.target.data(), s.camera.up.data());
+    set_viewport_aspect(s, opt.width, opt.height);
+
+    const toml::table *light = P.table(root, "", "light", true);
+    P.keys(*light, "light", {"direction"});
+    auto dir = P.opt_vec<3>(*light, "light", "direction");
+    if (!dir) P.fail("light", "missing key 'direction'");
+    s.light_world = *dir;
+    double le[3];
+    const double *v = s.desc.camera.view;
+    for (int r = 0; r < 3; ++r) le[r] = v[r] * (*dir)[0] + v[4 + r] * (*dir)[1] + v[8 + r] * (*dir)[2];
+    double ll = std::sqrt(le[0] * le[0] + le[1] * le[1] + le[2] * le[2]);
+    if (!(ll > 1e-12)) P.fail("light.direction", "zero-length direction");
+    double h[3] = {le[0] / ll, le[1] / ll, le[2] / ll + 1.0};
+    double hl = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+    if (!(hl > 1e-9)) P.fail("light.direction", "the light points away from the viewer (L = -V): H is undefined");
+    for (int i = 0; i < 3; ++i) {
+        s.desc.light_eye[i] = le[i] / ll;
+        s.desc.half_eye[i] = h[i] / hl;
+    }
+
+    sb_material &mat = s.desc.material;
+    mat = {0.0, 1.0, 0.0, 32.0};
+    if (const toml::table *m = P.table(root, "", "material", false)) {
+        P.keys(*m, "material", {"ka", "kd", "ks", "shininess"});
+        mat.ka = P.opt_real(*m, "material", "ka").value_or(0.0);
+        mat.kd = P.opt_real(*m, "material", "kd").value_or(1.0);
+        mat.ks = P.opt_real(*m, "material", "ks").value_or(0.0);
+        mat.shininess = P.opt_real(*m, "material", "shininess").value_or(32.0);
+        if (mat.ka < 0 || mat.kd < 0 || mat.ks < 0) P.fail("material", "coefficients must be >= 0");
+        if (!(mat.shininess > 0)) P.fail("material.shininess", "must be > 0");
+    }
+
+    const toml::node *meshes = root.get("mesh");
+    if (!meshes) P.fail("", "no [[mesh]] entries");
+    if (!meshes->is_array_of_tables()) P.fail("mesh", "expected [[mesh]] tables");
+    const toml::array &ma = *meshes->as_array();
+    std::string dir_of = folder_of(path);
+    for (size_t i = 0; i < ma.size(); ++i) {
+        Path w = "mesh[" + std::to_string(i) + "]";
+        s.meshes.push_back(parse_mesh(P, *ma[i].as_table(), w, dir_of, opt));
+    }
+    s.refresh();
+    return s;
+}
+
+} // namespace sb

@@ -1,0 +1,14 @@
+# Soft path tests: stages, coverage, interpolants, SPEC vectors, bad scene input.
+add_executable(sb_soft_tests
+  test_stages.cpp
+  test_coverage.cpp
+  test_interpolants.cpp
+  test_vectors.cpp
+  test_scene_errors.cpp
+  test_support.cpp)
+target_link_libraries(sb_soft_tests PRIVATE sb_bench GTest::gtest_main)
+target_compile_definitions(sb_soft_tests PRIVATE
+  SB_VECTORS_DIR="${SB_VECTORS_DIR}" SB_SCENES_DIR="${SB_SCENES_DIR}"
+  SB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" SB_SHADEBENCH="$<TARGET_FILE:shadebench>")
+add_dependencies(sb_soft_tests shadebench)
+gtest_discover_tests(sb_soft_tests DISCOVERY_TIMEOUT 60)
