@@ -1,0 +1,18 @@
+# The Vulkan backend: C++17 over the Vulkan C API (headless: no window, no surface).
+# Depends on pipelines/scene.h, pipelines/soft/stages.h (the shared matrix builders),
+# the SPIR-V of spirv/, and the Vulkan loader. Knows nothing of scene files or sweeps.
+add_library(sb_vulkan STATIC
+  vk_context.cpp
+  vk_renderer.cpp
+  vk_shaders.cpp)
+target_include_directories(sb_vulkan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(sb_vulkan PUBLIC Vulkan::Vulkan sb_soft PRIVATE sb_spirv)
+
+# The cost budget of issue 3: bare vs gouraud / phong / ea on a 20k-triangle sphere.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vk_costbench.cpp)
+  add_executable(vk_costbench vk_costbench.cpp)
+  target_link_libraries(vk_costbench PRIVATE sb_vulkan)
+endif()
+# `VkFooCreateInfo info{VK_STRUCTURE_TYPE_FOO}` value-initialises the rest of the struct,
+# which is the idiom of the Vulkan samples and niagara; -Wextra flags it needlessly.
+target_compile_options(sb_vulkan PRIVATE -Wno-missing-field-initializers)

@@ -1,0 +1,122 @@
+// pipelines/vulkan/vk_backend.hpp: the Vulkan backend (SPEC §1-§3, issue 3).
+//
+// A headless instance and device (no window, no surface), one pipeline per interpolant,
+// offscreen float targets, readback to host memory. Knows nothing of scene files or
+// sweeps: it takes the C scene of pipelines/scene.h.
+//
+// Every failure is a sb::vk::Failure: a one-line message and the exit code SPEC §5 gives
+// it (1 run failure: no device, missing ICD, device lost, out of memory; 2 bad input:
+// an image over the device limits, an interpolant Vulkan does not have).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "../scene.h"
+
+namespace sb::vk {
+
+struct DeviceOptions {
+    bool lavapipe = true;   // false: --backend vulkan
+    std::string device;     // NAME substring or INDEX, for --backend vulkan ("" = first usable)
+    int threads = 0;        // > 0: setenv LP_NUM_THREADS before the instance is created
+    bool validation = false; // or env SB_VK_VALIDATION=1: VK_LAYER_KHRONOS_validation
+};
+
+struct Failure : std::runtime_error {
+    int exit_code; // 1 run failure, 2 bad input
+    Failure(int code, const std::string &msg);
+};
+
+struct DeviceInfo {
+    std::string name, driver_name, driver_info, api_version;
+    uint32_t vendor_id = 0, device_id = 0;
+    uint32_t driver_id = 0;      // VkDriverId, 0 when the device does not report it
+    std::string driver_version;  // decoded VkPhysicalDeviceProperties::driverVersion
+    std::string type;            // "cpu", "integrated-gpu", "discrete-gpu", ...
+    int index = -1;              // in vkEnumeratePhysicalDevices order
+    double timestamp_period_ns = 0; // 0: no timestamps on the graphics queue
+    uint32_t timestamp_valid_bits = 0;
+    std::string rejected;        // list_devices(): why the backend cannot use it ("" = usable)
+};
+
+// Instance + device + queue + command pool. Complete here so that unique_ptr<Context>
+// can be destroyed anywhere; its Vulkan state lives in vk_context.hpp.
+class Context {
+  public:
+    struct State;
+    explicit Context(std::unique_ptr<State> state);
+    Context(const Context &) = delete;
+    Context &operator=(const Context &) = delete;
+    ~Context();
+    State &state() { return *s_; }
+    const State &state() const { return *s_; }
+
+  private:
+    std::unique_ptr<State> s_;
+};
+
+// Creates the instance and picks the device: lavapipe by VkDriverId MESA_LLVMPIPE, else
+// options.device. Throws Failure listing the devices seen and why each was rejected.
+// Sets MESA_SHADER_CACHE_DISABLE=true unless the environment already fixes the cache.
+std::unique_ptr<Context> create_context(const DeviceOptions &options);
+DeviceInfo device_info(const Context &ctx);
+// Every device the loader reports, with the reason it would be rejected. Throws Failure
+// when there is no Vulkan driver at all.
+std::vector<DeviceInfo> list_devices();
+// Validation-layer errors and warnings seen so far (performance hints excluded); 0
+// without validation.
+int validation_messages(const Context &ctx);
+bool validation_enabled(const Context &ctx);
+// The Mesa shader-cache setting in effect, e.g. "MESA_SHADER_CACHE_DISABLE=true".
+std::string shader_cache_state();
+// The device features and extensions the backend relies on, for `shadebench info`.
+std::vector<std::string> features_used();
+// The SPIR-V target and the glslang that compiled the embedded shaders.
+std::string spirv_target();
+
+struct Readback {
+    int width = 0, height = 0;
+    std::vector<float> shade;     // W*H, unclamped; 0 where uncovered
+    std::vector<uint8_t> covered; // W*H, 1 or 0
+    std::vector<float> normals;   // 3*W*H when the renderer was made with want_normals
+};
+
+struct FrameTiming {
+    double host_ms; // steady_clock around submit + wait
+    double gpu_ms;  // timestamps around the render pass (clear + draws); NaN without timestamps
+};
+
+// The pipelines the backend has: the three interpolants, and a bare pipeline of the same
+// geometry writing a constant colour (the cost baseline of issue 3).
+enum class Pipeline { gouraud, phong, ea, bare };
+const char *pipeline_name(Pipeline p);
+
+class Renderer {
+  public:
+    // Pipelines, buffers, images and the frame's command buffer are made here, once.
+    // Throws Failure: 2 for an interpolant Vulkan lacks (ea-direct, phong-f64) or an
+    // image over the device limits; 1 for out of memory or device loss.
+    Renderer(Context &ctx, const sb_scene &scene, sb_interp interp, int width, int height,
+             bool want_normals);
+    Renderer(Context &ctx, const sb_scene &scene, Pipeline pipeline, int width, int height,
+             bool want_normals);
+    Renderer(const Renderer &) = delete;
+    Renderer &operator=(const Renderer &) = delete;
+    ~Renderer();
+
+    FrameTiming draw(); // submit the recorded frame (clear, draws, timestamps) and wait
+    void read(Readback &out); // copy the targets to the host (not timed)
+    size_t triangles() const;
+
+    struct State;
+
+  private:
+    std::unique_ptr<State> s_;
+};
+
+} // namespace sb::vk

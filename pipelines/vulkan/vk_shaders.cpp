@@ -1,0 +1,49 @@
+// pipelines/vulkan/vk_shaders.cpp: the SPIR-V words compiled by spirv/CMakeLists.txt.
+#include "vk_shaders.hpp"
+
+#include <string>
+
+#include "sb_spv_bare_frag.h"
+#include "sb_spv_bare_frag_n.h"
+#include "sb_spv_bare_vert.h"
+#include "sb_spv_ea_frag.h"
+#include "sb_spv_ea_frag_n.h"
+#include "sb_spv_ea_geom.h"
+#include "sb_spv_ea_vert.h"
+#include "sb_spv_gouraud_frag.h"
+#include "sb_spv_gouraud_frag_n.h"
+#include "sb_spv_gouraud_vert.h"
+#include "sb_spv_gouraud_vert_n.h"
+#include "sb_spv_phong_frag.h"
+#include "sb_spv_phong_frag_n.h"
+#include "sb_spv_phong_vert.h"
+
+namespace sb::vk {
+
+#define SB_MODULE(words) SpirvModule{words, sizeof(words)}
+
+PipelineShaders shaders_for(Pipeline p, bool n) {
+    switch (p) {
+    case Pipeline::gouraud:
+        return {n ? SB_MODULE(sb_spv_gouraud_vert_n) : SB_MODULE(sb_spv_gouraud_vert), {},
+                n ? SB_MODULE(sb_spv_gouraud_frag_n) : SB_MODULE(sb_spv_gouraud_frag)};
+    case Pipeline::phong:
+        return {SB_MODULE(sb_spv_phong_vert), {},
+                n ? SB_MODULE(sb_spv_phong_frag_n) : SB_MODULE(sb_spv_phong_frag)};
+    case Pipeline::ea:
+        return {SB_MODULE(sb_spv_ea_vert), SB_MODULE(sb_spv_ea_geom),
+                n ? SB_MODULE(sb_spv_ea_frag_n) : SB_MODULE(sb_spv_ea_frag)};
+    case Pipeline::bare:
+        break;
+    }
+    return {SB_MODULE(sb_spv_bare_vert), {},
+            n ? SB_MODULE(sb_spv_bare_frag_n) : SB_MODULE(sb_spv_bare_frag)};
+}
+
+} // namespace sb::vk
+
+namespace sb::vk {
+std::string spirv_target() {
+    return std::string("SPIR-V for ") + SB_SPIRV_TARGET_ENV + ", glslangValidator " + SB_GLSLANG_VERSION;
+}
+} // namespace sb::vk

@@ -1,0 +1,22 @@
+// pipelines/vulkan/vk_shaders.hpp: the embedded SPIR-V modules (built from spirv/).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "vk_backend.hpp"
+
+namespace sb::vk {
+
+struct SpirvModule {
+    const uint32_t *words = nullptr;
+    size_t size_bytes = 0;
+};
+
+struct PipelineShaders {
+    SpirvModule vert, geom, frag; // geom.words == nullptr: no geometry stage
+};
+
+PipelineShaders shaders_for(Pipeline p, bool want_normals);
+
+} // namespace sb::vk

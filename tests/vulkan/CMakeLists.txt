@@ -1,0 +1,14 @@
+# Vulkan backend tests (issue 3): lavapipe, twice: plain, and under the Khronos validation
+# layer (SB_VK_VALIDATION=1), where any validation error or warning fails the test.
+add_executable(vk_tests vk_tests.cpp)
+target_include_directories(vk_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vk_tests PRIVATE sb_vulkan sb_soft sb_meshes GTest::gtest_main)
+target_compile_definitions(vk_tests PRIVATE
+  SB_VECTORS_DIR="${SB_VECTORS_DIR}" SB_SCENES_DIR="${SB_SCENES_DIR}")
+# Only lavapipe: CI has no GPU, and the tests name lavapipe.
+set(sb_vk_env VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
+add_test(NAME vulkan.lavapipe COMMAND vk_tests)
+add_test(NAME vulkan.lavapipe.validation COMMAND vk_tests)
+set_tests_properties(vulkan.lavapipe PROPERTIES ENVIRONMENT "${sb_vk_env}" TIMEOUT 900)
+set_tests_properties(vulkan.lavapipe.validation PROPERTIES
+  ENVIRONMENT "${sb_vk_env};SB_VK_VALIDATION=1" TIMEOUT 1800)
