@@ -144,6 +144,8 @@ def cell_label(row: pd.Series | dict[str, Any], key: Iterable[str] = ERROR_KEY) 
     level = row["mesh_level"] or "none"
     label = (f"{row['backend']}/{row['interp']}/{row['scene']}/L{level}/"
              f"{row['width']}x{row['height']}/t{row['threads']}")
+    if row["backend"] not in ("soft", "lavapipe"):
+        label += f"@{row['device']}"  # `vulkan` runs name their device
     if "reference" in key:
         label += f"/ref={row['reference']}"
     return label

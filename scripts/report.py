@@ -168,8 +168,8 @@ def ratio_tables(summary: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
            .reset_index())
     px = agg["resolution"].map(lambda r: int(r.split("x")[0]) * int(r.split("x")[1]))
     agg = agg.assign(_px=px).sort_values(["backend", "_px", "threads"]).drop(columns="_px")
-    return agg.reset_index(drop=True), detail[["backend", "device", "scene", "mesh_level", "resolution", "threads"]
-                       + cols]
+    detail_cols = ["backend", "device", "scene", "mesh_level", "resolution", "threads"] + cols
+    return agg.reset_index(drop=True), detail[detail_cols]
 
 
 def fit_slope(x: np.ndarray, y: np.ndarray) -> float:
@@ -312,7 +312,8 @@ def fig_scaling(cells: pd.DataFrame, scene: str, out: Path, rep: Report,
         panels.append((at, "triangles", at["resolution"].iloc[0]))
     if data["pixels"].nunique() > 1:
         at = data[data["triangles"] == tri]
-        panels.append((at, "pixels", f"{level_str(at['mesh_level'].iloc[0])}, {int(tri)} triangles"))
+        held = f"{level_str(at['mesh_level'].iloc[0])}, {int(tri)} triangles"
+        panels.append((at, "pixels", held))
     if not panels:
         return None
     fig, axes = plt.subplots(1, len(panels), figsize=(5.5 * len(panels), 4.2), squeeze=False,
@@ -419,8 +420,7 @@ def fig_image_grid(errors: pd.DataFrame, image_dir: Path, out: Path, rep: Report
     axes[1][0].axis("off")
     axes[1][0].text(0.5, 0.5, f"signed error\n(interp - {reference})\nshared scale +/-{vmax:.3g}",
                     ha="center", va="center", transform=axes[1][0].transAxes)
-    cmap = plt.get_cmap("RdBu_r").copy()
-    cmap.set_bad("lightgrey")
+    cmap = plt.get_cmap("RdBu_r").with_extremes(bad="lightgrey")
     for k, i in enumerate(GRID_INTERPS, start=1):
         ax = axes[1][k]
         ax.set_title(f"{i} - {reference}")

@@ -197,7 +197,7 @@ def write_meta(out: Path) -> None:
               "warmup": WARMUP, "threads": [THREADS],
               "scenes": [{"file": "scenes/sphere.toml", "levels": [1, 2, 3]},
                          {"file": "scenes/seed-triangle.toml"}]}
-    meta = {"date": "2025-01-01T00:00:00Z", "git_commit": "0123456789abcdef0123456789abcdef01234567",
+    meta = {"date": "2025-01-01T00:00:00Z", "git_commit": "0123456789abcdef" * 2 + "01234567",
             "host": "fixture-host", "cpu": "Fake CPU @ 3.0GHz", "cores": 2,
             "compiler": "GCC 12.2.0", "build_type": "Release", "soft_simd": "avx2",
             "vulkan_driver": "llvmpipe", "vulkan_driver_version": "Mesa 24.2.8",
