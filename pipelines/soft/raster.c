@@ -389,18 +389,12 @@ static void ea_span_normal_anchor(const ea_span *sp, int i, float n[3], float e[
     }
 }
 
-static void row_ea(const sb_raster_job *job, const tri_setup *t, ea_tri *et, int j, int i0,
-                   int i1, row_out *o) {
-    const sb_wvert *a = t->v[0], *b = t->v[1], *c = t->v[2];
-    const sb_light_f *lt = &job->light;
-    double yc = j + 0.5, xs = i0 + 0.5;
-    float z0 = (float)lerp3(t, a->z, b->z, c->z, xs, yc);
-    float dz = (float)(t->b1x * (b->z - a->z) + t->b2x * (c->z - a->z));
-    ea_row r;
-    ea_row_setup(t, et, j, &r);
+/* Shades the pixels [i0, i1) of one EA span whose depths are z0 + (i - i0) dz. */
+static void ea_span_shade(const sb_light_f *lt, const ea_row *r, uint8_t bits, int i0, int i1,
+                          float z0, float dz, row_out *o) {
     ea_span sp;
-    ea_span_init(&sp, &r, lt);
-    uint8_t bits = (uint8_t)(t->flags | ((r.skip_edges || sp.sl.skip) ? SB_SKIP_NEAR_OPPOSITE : 0));
+    ea_span_init(&sp, r, lt);
+    if (sp.sl.skip) bits |= SB_SKIP_NEAR_OPPOSITE;
     float *depth = o->depth, *shade = o->shade;
     if (sp.sl.mode == SB_SLERP_NEAREST) {
         /* Project rule beyond pi - 1e-3: the nearest endpoint. */
@@ -417,7 +411,7 @@ static void row_ea(const sb_raster_job *job, const tri_setup *t, ea_tri *et, int
             depth[i] = z;
             shade[i] = left ? shl : shr;
             if (o->normals)
-                memcpy(o->normals + 3 * (size_t)i, left ? r.nl : r.nr, 3 * sizeof(float));
+                memcpy(o->normals + 3 * (size_t)i, left ? r->nl : r->nr, 3 * sizeof(float));
         }
         return;
     }
@@ -446,6 +440,33 @@ static void row_ea(const sb_raster_job *job, const tri_setup *t, ea_tri *et, int
                 ne[q] -= kk * nn[q];
             }
     }
+}
+
+static void row_ea(const sb_raster_job *job, const tri_setup *t, ea_tri *et, int j, int i0,
+                   int i1, row_out *o) {
+    const sb_wvert *a = t->v[0], *b = t->v[1], *c = t->v[2];
+    double yc = j + 0.5, xs = i0 + 0.5;
+    float z0 = (float)lerp3(t, a->z, b->z, c->z, xs, yc);
+    float dz = (float)(t->b1x * (b->z - a->z) + t->b2x * (c->z - a->z));
+    ea_row r;
+    ea_row_setup(t, et, j, &r);
+    uint8_t bits = (uint8_t)(t->flags | (r.skip_edges ? SB_SKIP_NEAR_OPPOSITE : 0));
+    ea_span_shade(&job->light, &r, bits, i0, i1, z0, dz, o);
+}
+
+void sb_soft_ea_span(const sb_scene *scene, const float nl[3], const float nr[3], double xl,
+                     double xr, int i0, int i1, float *shade, float *normals, float *depth) {
+    sb_light_f lt;
+    sb_light_setup(scene, &lt);
+    ea_row r;
+    r.xl = xl;
+    r.xr = xr;
+    memcpy(r.nl, nl, sizeof r.nl);
+    memcpy(r.nr, nr, sizeof r.nr);
+    r.skip_edges = 0;
+    for (int i = i0; i < i1; ++i) depth[i] = 1.0f;
+    row_out o = {shade, depth, normals, NULL};
+    ea_span_shade(&lt, &r, 0, i0, i1, 0.5f, 0.0f, &o);
 }
 
 /* ea-direct: seed eq. (4) evaluated per pixel in double, edges and span (SPEC §3). */

@@ -73,6 +73,13 @@ void sb_slerp_ref(const double a[3], const double b[3], double t, double out[3])
 /* Angle between two unit vectors, 2 atan2(|a-b|, |a+b|). */
 double sb_angle_ref(const double a[3], const double b[3]);
 
+/* Test hook for the stability table: runs the shipped EA span kernel (the float32
+ * recurrence, exactly as sb_soft_render runs it) on one span from (xl, nl) to (xr, nr),
+ * for the pixels i0 <= i < i1 (centres i + 1/2), with the scene's lighting. Writes
+ * shade[i] (and normals[3i..3i+2] unless NULL); depth[i0..i1) is scratch. */
+void sb_soft_ea_span(const sb_scene *scene, const float nl[3], const float nr[3], double xl,
+                     double xr, int i0, int i1, float *shade, float *normals, float *depth);
+
 #ifdef __cplusplus
 }
 #endif
