@@ -112,7 +112,7 @@ def _check_ints(path: Path, df: pd.DataFrame, col: str, allow_empty: bool) -> No
 
 def _to_float(path: Path, df: pd.DataFrame, col: str) -> pd.Series:
     values = pd.to_numeric(df[col].replace("", np.nan), errors="coerce")
-    bad = df.index[values.isna() & (df[col] != "")]
+    bad = df.index[values.isna() & (df[col] != "") & (df[col].str.lower() != "nan")]
     if len(bad):
         row = bad[0]
         raise BadInput(f"{path}: line {row + 2}: {col} {df.at[row, col]!r} is not a number")

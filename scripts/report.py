@@ -114,7 +114,7 @@ def primary_reference(errors: pd.DataFrame) -> dict[str, str]:
 def cell_table(summary: pd.DataFrame, errors: pd.DataFrame) -> pd.DataFrame:
     """One row per successful cell: timing + its primary reference's rmse and flip_mean."""
     chosen = primary_reference(errors)
-    prim = errors[errors.apply(lambda r: chosen.get(r["scene"]) == r["reference"], axis=1)]
+    prim = errors[errors["reference"] == errors["scene"].map(chosen)]
     prim = prim[prim["error"] == ""][CELL_COLS + ["reference", "rmse", "flip_mean"]]
     ok = summary[summary["error"] == ""]
     cells = ok.merge(prim, on=CELL_COLS, how="left")

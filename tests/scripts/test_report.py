@@ -262,3 +262,20 @@ def test_fixture_matches_its_generator(tmp_path):
     assert r.returncode == 0, r.stderr
     for name in ("timings.csv", "summary.csv", "errors.csv", "stability.csv", "meta.json"):
         assert (tmp_path / "fx" / name).read_text() == (FIXTURE / name).read_text(), name
+
+
+def test_all_cells_failed_or_no_error_rows(run_copy):
+    """Degenerate runs still give a page: no error rows at all, or every cell failed."""
+    from conftest import edit_csv
+
+    no_errors = run_copy("noerr")
+    edit_csv(no_errors / "errors.csv", lambda df: df.iloc[0:0])
+    all_failed = run_copy("allfail")
+    measures = ["ms_median", "ms_min", "ms_p90", "spread_p90_min", "mpix_per_s", "mtri_per_s"]
+    edit_csv(all_failed / "summary.csv", lambda df: df.assign(
+        **{c: "" for c in measures}, error="sweep aborted"))
+    for run in (no_errors, all_failed):
+        r = run_script("report.py", run)
+        assert r.returncode == 0, r.stderr
+        assert (run / "report" / "index.html").is_file()
+    assert "sweep aborted" in (all_failed / "report" / "index.html").read_text()
