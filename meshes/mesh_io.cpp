@@ -14,10 +14,15 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <sstream>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "generators.hpp"
 #include "mesh_errors.hpp"
@@ -102,6 +107,15 @@ public:
         return FaceHandle(int(f));
     }
 
+    // OpenMesh's PLY reader adds a vertex and sets its point afterwards.
+    void set_point(VertexHandle h, const OpenMesh::Vec3f &p) override
+    {
+        if (h.idx() < 0 || size_t(h.idx()) >= s_.positions.size() / 3)
+            return;
+        if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+            fail(path_, "vertex " + std::to_string(h.idx()) + " has a non-finite coordinate");
+        std::copy(p.data(), p.data() + 3, &s_.positions[3 * size_t(h.idx())]);
+    }
     void set_normal(VertexHandle h, const OpenMesh::Vec3f &n) override { normal(h, n[0], n[1], n[2]); }
     void set_normal(VertexHandle h, const OpenMesh::Vec3d &n) override { normal(h, n[0], n[1], n[2]); }
 
@@ -118,7 +132,6 @@ public:
     void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<OpenMesh::Vec2f> &) override {}
     void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<OpenMesh::Vec3f> &) override {}
     void set_face_texindex(FaceHandle, int) override {}
-    void set_point(VertexHandle, const OpenMesh::Vec3f &) override {}
     void set_halfedge(VertexHandle, HalfedgeHandle) override {}
     void set_color(VertexHandle, const OpenMesh::Vec3uc &) override {}
     void set_color(VertexHandle, const OpenMesh::Vec4uc &) override {}
@@ -193,10 +206,18 @@ private:
     std::vector<std::pair<int, std::array<float, 3>>> pending_; // OBJ: normals of the next face's corners
 };
 
+double now_s()
+{
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 MeshFormat format_of(const std::string &path)
 {
     const size_t dot = path.find_last_of('.');
-    std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
+    const size_t slash = path.find_last_of('/');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+        fail(path, "no file extension to tell the mesh format (.off, .obj, .ply, .stl)");
+    std::string ext = path.substr(dot + 1);
     for (char &c : ext)
         c = char(std::tolower((unsigned char)c));
     if (ext == "off") return MeshFormat::off;
@@ -403,6 +424,9 @@ void build_mesh(MeshData &m, Soup &s, const MeshOptions &opt, const std::string 
             d[0] += w * n.x, d[1] += w * n.y, d[2] += w * n.z;
         }
     }
+    std::vector<bool> used(nv, false);
+    for (uint32_t v : tris)
+        used[v] = true;
     size_t undefined = 0, first_undefined = 0;
     for (size_t v = 0; v < nv; ++v) {
         double *d = &smooth[3 * v];
@@ -410,7 +434,7 @@ void build_mesh(MeshData &m, Soup &s, const MeshOptions &opt, const std::string 
         if (f && !std::isnan(f[0])) {
             normalize_into({f[0], f[1], f[2]}, d); // checked non-zero on import
         } else if (!normalize_into({d[0], d[1], d[2]}, d)) {
-            if (undefined++ == 0)
+            if (used[v] && undefined++ == 0)
                 first_undefined = v;
             d[0] = 0, d[1] = 0, d[2] = 1;
         }
@@ -470,7 +494,7 @@ void build_mesh(MeshData &m, Soup &s, const MeshOptions &opt, const std::string 
     if (undefined)
         m.warnings.push_back(std::to_string(undefined) + " vertices have no defined normal (first: vertex " +
                              std::to_string(first_undefined) +
-                             "; unused, or only in zero-area triangles); given (0, 0, 1)");
+                             "; only in zero-area triangles); given (0, 0, 1)");
 }
 
 void check_against_scan(const Soup &s, const PreScan &scan, const std::string &path, MeshData &m)
@@ -509,6 +533,7 @@ MeshData load_mesh_file(const std::string &path, const MeshOptions &options)
     if (options.crease_deg && !(*options.crease_deg >= 0 && *options.crease_deg <= 180))
         fail(path, "crease_deg must be in [0, 180]");
     const MeshFormat format = format_of(path);
+    const double t_scan = now_s();
     const PreScan scan = prescan_mesh(path, format);
 
     static const bool quiet = [] { // OpenMesh's reader chatter goes to std::cerr otherwise
@@ -519,19 +544,48 @@ MeshData load_mesh_file(const std::string &path, const MeshOptions &options)
     }();
     (void)quiet;
 
+    const double t_read = now_s();
+    MeshData m;
     Soup soup;
     SoupImporter importer(soup, path, scan, format == MeshFormat::obj);
     omio::Options read_options = omio::Options::VertexNormal;
     if (format == MeshFormat::ply && scan.binary)
         read_options += omio::Options::Binary;
-    if (!omio::IOManager().read(path, importer, read_options))
+    bool read_ok;
+    if (format == MeshFormat::off && !scan.openmesh_clean) {
+        // Through a temporary file: IOManager's stream overload skips the OFF reader's
+        // header check, where it sets its format flags, and so misreads the faces.
+        const std::string text = canonical_off(path);
+        const char *tmpdir = std::getenv("TMPDIR");
+        std::string tmp = std::string(tmpdir && *tmpdir ? tmpdir : "/tmp") + "/sb_mesh_XXXXXX.off";
+        const int fd = ::mkstemps(&tmp[0], 4);
+        if (fd < 0)
+            fail(path, "cannot create a temporary file for the cleaned copy");
+        const bool written = ::write(fd, text.data(), text.size()) == ssize_t(text.size());
+        ::close(fd);
+        struct Unlink {
+            const std::string &p;
+            ~Unlink() { ::unlink(p.c_str()); }
+        } unlink_tmp{tmp};
+        if (!written)
+            fail(path, "cannot write a temporary file for the cleaned copy");
+        read_ok = omio::IOManager().read(tmp, importer, read_options);
+        m.warnings.push_back("comments, face colours or counts on the OFF line: "
+                             "OpenMesh read a cleaned copy (same vertices and faces)");
+    } else {
+        read_ok = omio::IOManager().read(path, importer, read_options);
+    }
+    if (!read_ok)
         fail(path, "OpenMesh could not read the file");
-    MeshData m;
     check_against_scan(soup, scan, path, m);
     if (soup.positions.size() / 3 > UINT32_MAX)
         fail(path, "more than 2^32 vertices");
+    const double t_build = now_s();
     build_mesh(m, soup, options, path);
     m.source = path;
+    if (std::getenv("SB_MESH_TIMING"))
+        std::fprintf(stderr, "%s: timing: pre-scan %.3f s, OpenMesh read %.3f s, validation+normals %.3f s\n",
+                     path.c_str(), t_read - t_scan, t_build - t_read, now_s() - t_build);
     return m;
 }
 

@@ -189,14 +189,34 @@ void scan_off_binary(FILE *f, const std::string &path, PreScan &s, bool normals)
     s.exact = true;
 }
 
-void scan_off(FILE *f, const std::string &path, PreScan &s)
+// A '#' starts a comment to the end of the line (CGAL's and Geomview's OFF files have them
+// before the header, between sections and after values); OpenMesh's reader does not skip
+// them, nor face colours without a C prefix, nor counts on the OFF line. Such a file is
+// marked not openmesh_clean and, with emit set, re-emitted as canonical OFF text that
+// OpenMesh reads from memory.
+void scan_off(FILE *f, const std::string &path, PreScan &s, std::string *emit)
 {
     LineReader in(f, path);
-    char *line;
-    if (!in.next(line))
-        fail(path, "empty file");
+    char *line = nullptr;
+    bool comments = false;
+    // Strips a comment in place; true when something was left.
+    auto content = [&](char *l) {
+        if (char *h = std::strchr(l, '#')) {
+            *h = '\0';
+            comments = true;
+        }
+        return !blank(l);
+    };
+    auto next_content = [&]() {
+        while (in.next(line))
+            if (content(line))
+                return true;
+        return false;
+    };
+    if (!next_content())
+        fail(path, "empty file (no OFF header)");
     // [ST][C][N][4][n]OFF [BINARY], as OpenMesh's OFF reader accepts it.
-    char *p = line;
+    char *p = skip_space(line);
     bool colors = false, texcoords = false;
     if (p[0] == 'S' && p[1] == 'T')
         texcoords = true, p += 2;
@@ -206,88 +226,89 @@ void scan_off(FILE *f, const std::string &path, PreScan &s)
         s.vertex_normals = true, ++p;
     if (*p == '4' || *p == 'n')
         fail(path, "4OFF/nOFF (non-3D vertices) is not supported");
-    if (std::strncmp(p, "OFF", 3) != 0)
+    if (std::strncmp(p, "OFF", 3) != 0 || (p[3] && !is_space(p[3])))
         fail(path, "not an OFF file (first line must be [ST][C][N]OFF)");
+    if (in.number != 1 || comments)
+        s.openmesh_clean = false;
     p = skip_space(p + 3);
     if (std::strncmp(p, "BINARY", 6) == 0) {
         if (colors || texcoords)
             fail(path, "binary OFF with colours or texture coordinates is not supported");
-        // OpenMesh reads the counts right after the header line; reposition the file there.
+        if (in.number != 1)
+            fail(path, "binary OFF must start with its header line");
         s.binary = true;
-        // LineReader has buffered ahead, so reopen at the byte after the first line.
-        const long offset = long(std::strlen(line)) + 1;
-        std::fseek(f, offset, SEEK_SET);
+        // LineReader has buffered ahead: reposition at the byte after the first line.
+        std::fseek(f, long(std::strlen(line)) + 1, SEEK_SET);
         return scan_off_binary(f, path, s, s.vertex_normals);
     }
-    if (*p)
-        fail(path, "unexpected text after OFF on line 1 (the counts go on the next line)");
-
-    // Counts: OpenMesh skips whitespace but not comments here.
     long long nv = -1, nf = -1, ne = 0;
-    while (in.next(line)) {
-        if (blank(line))
-            continue;
+    if (*p) {
+        s.openmesh_clean = false; // counts on the OFF line
+    } else {
+        if (!next_content())
+            fail(path, "missing vertex/face counts");
         p = line;
-        if (*skip_space(p) == '#')
-            fail(path, "comment between the OFF header and the counts" + at_line(in.number) +
-                           " (OpenMesh's OFF reader does not skip comments)");
-        if (!parse_int(p, nv) || !parse_int(p, nf))
-            fail(path, "bad vertex/face counts" + at_line(in.number));
-        parse_int(p, ne);
-        break;
     }
-    if (nv < 0)
-        fail(path, "missing vertex/face counts");
+    if (!parse_int(p, nv) || !parse_int(p, nf))
+        fail(path, "bad vertex/face counts" + at_line(in.number));
+    parse_int(p, ne);
     check_count(path, "vertices", nv, 6, s.file_size); // "0 0 0\n"
     check_count(path, "faces", nf, 8, s.file_size);    // "3 0 1 2\n"
     s.vertices = size_t(nv), s.faces = size_t(nf);
+    if (emit)
+        *emit = std::string(s.vertex_normals ? "NOFF\n" : "OFF\n") + std::to_string(nv) + " " +
+                std::to_string(nf) + " 0\n";
 
     const int per_vertex = s.vertex_normals ? 6 : 3;
-    for (long long i = 0; i < nv;) {
-        if (!in.next(line))
+    for (long long i = 0; i < nv; ++i) {
+        if (!next_content())
             fail(path, "file ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices (truncated?)");
-        if (blank(line))
-            continue;
         p = line;
         for (int k = 0; k < per_vertex; ++k) {
             double v;
+            char *start = skip_space(p);
             if (!parse_double(p, v))
                 fail(path, "vertex " + std::to_string(i) + " is not " + std::to_string(per_vertex) +
                                " numbers" + at_line(in.number));
             if (!float_finite(v))
                 fail(path, "vertex " + std::to_string(i) + " has a non-finite " +
                                (k < 3 ? "coordinate" : "normal") + at_line(in.number));
+            if (emit)
+                emit->append(start, p).push_back(k + 1 < per_vertex ? ' ' : '\n');
         }
-        ++i; // the rest of a vertex line (colours, texture coordinates) is skipped, as OpenMesh does
+        // The rest of a vertex line (colours, texture coordinates) is skipped, as OpenMesh does.
     }
-    for (long long i = 0; i < nf;) {
-        if (!in.next(line))
+    for (long long i = 0; i < nf; ++i) {
+        if (!next_content())
             fail(path, "file ends after " + std::to_string(i) + " of " + std::to_string(nf) + " faces (truncated?)");
-        if (blank(line))
-            continue;
         p = line;
         long long n;
         if (!parse_int(p, n))
             fail(path, "face " + std::to_string(i) + " does not start with a vertex count" + at_line(in.number));
         if (n < 3 || n > kMaxValence)
             fail(path, "face " + std::to_string(i) + " has " + std::to_string(n) + " vertices" + at_line(in.number));
+        if (emit)
+            emit->append(std::to_string(n));
         for (long long k = 0; k < n; ++k) {
             long long idx;
             if (!parse_int(p, idx))
                 fail(path, "face " + std::to_string(i) + " has fewer than " + std::to_string(n) +
-                               " vertex indices" + at_line(in.number));
+                               " vertex indices on its line" + at_line(in.number));
             if (idx < 0 || idx >= nv)
                 fail(path, "face " + std::to_string(i) + " has vertex index " + std::to_string(idx) +
                                " out of range (" + std::to_string(nv) + " vertices)");
             s.index_sum += uint64_t(idx);
+            if (emit)
+                emit->append(" ").append(std::to_string(idx));
         }
+        if (emit)
+            emit->push_back('\n');
         if (!colors && !blank(p))
-            fail(path, "face " + std::to_string(i) + " has values after its " + std::to_string(n) +
-                           " indices" + at_line(in.number) +
-                           "; face colours need a COFF header, or OpenMesh reads them as the next face");
+            s.openmesh_clean = false; // face colours without a C prefix: OpenMesh would read them as the next face
         s.corners += size_t(n);
-        ++i;
     }
+    if (comments)
+        s.openmesh_clean = false; // OpenMesh's `>>` stops at a '#' and reads garbage after it
     s.exact = true;
 }
 
@@ -510,12 +531,21 @@ PreScan prescan_mesh(const std::string &path, MeshFormat format)
     PreScan s;
     File f = open_file(path, &s.file_size);
     switch (format) {
-    case MeshFormat::off: scan_off(f.get(), path, s); break;
+    case MeshFormat::off: scan_off(f.get(), path, s, nullptr); break;
     case MeshFormat::obj: scan_obj(f.get(), path, s); break;
     case MeshFormat::ply: scan_ply(f.get(), path, s); break;
     case MeshFormat::stl: scan_stl(f.get(), path, s); break;
     }
     return s;
+}
+
+std::string canonical_off(const std::string &path)
+{
+    PreScan s;
+    File f = open_file(path, &s.file_size);
+    std::string text;
+    scan_off(f.get(), path, s, &text);
+    return text;
 }
 
 } // namespace sb

@@ -25,9 +25,14 @@ struct PreScan {
     bool exact = false;   // vertices, faces, corners and index_sum were all counted
     bool vertex_normals = false; // the file declares per-vertex normals
     bool binary = false;
+    bool openmesh_clean = true;  // OFF: OpenMesh's reader parses the file as it is
 };
 
 // Throws InputError("PATH: fault") for a malformed file.
 PreScan prescan_mesh(const std::string &path, MeshFormat format);
+
+// An ASCII OFF file as canonical text (no comments, no colours, counts on their own
+// line) for OpenMesh's reader, when PreScan::openmesh_clean is false.
+std::string canonical_off(const std::string &path);
 
 } // namespace sb
