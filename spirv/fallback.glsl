@@ -1,41 +1,68 @@
-// spirv/fallback.glsl: the Phong project rule of SPEC §3. Where the linearly interpolated
-// normal is shorter than 1e-6 (near-opposite vertex normals), use the normal of the vertex
-// with the largest barycentric weight.
+// spirv/fallback.glsl: recomputing a fragment's interpolation from its triangle, for the
+// rare fragments where the rasterizer's interpolated attributes cannot be used.
 //
-// Without VK_KHR_fragment_shader_barycentric (lavapipe has none), the weights are
-// recomputed here from the triangle itself: gl_PrimitiveID indexes the index and vertex
-// buffers, bound as storage buffers. This branch is taken on a handful of pixels at most,
-// so it costs nothing in the common case, unlike passing barycentrics through a
-// geometry shader on every triangle.
+// Two cases, both rare, so this costs nothing in the common case (unlike passing
+// barycentrics through a geometry shader on every triangle, which the missing
+// VK_KHR_fragment_shader_barycentric would otherwise require):
+// - The Phong project rule of SPEC §3: where the linearly interpolated normal is shorter
+//   than 1e-6 (near-opposite vertex normals), use the normal of the vertex with the
+//   largest barycentric weight.
+// - Mesa 22.3's clipper (draw_pipe_clip.c, interp()) computes the noperspective weight of
+//   a vertex it creates as (dst - out) / (in - out) in NDC; when a triangle is clipped by
+//   two viewport planes at an image corner, the second clip edge lies on the first plane,
+//   both ends have the same NDC coordinate, and the weight is 0/0: the attributes become
+//   NaN on a few corner pixels. There the interpolation is redone here, exactly.
+//
+// gl_PrimitiveID indexes the index and vertex buffers, bound as storage buffers.
 layout(set = 0, binding = SB_BINDING_INDICES, std430) readonly buffer Indices { uint indices[]; };
 layout(set = 0, binding = SB_BINDING_VERTICES, std430) readonly buffer Vertices { float vertices[]; };
 
-vec3 largest_weight_normal() {
+struct TriangleAt {
+    vec3 weight; // barycentric weights of the fragment centre, summing to 1
+    vec3 n[3];   // unit eye-space vertex normals
+};
+
+TriangleAt triangle_at_fragment() {
     vec2 p = gl_FragCoord.xy;
     vec2 win[3];
-    vec3 nrm[3];
+    TriangleAt t;
     for (int k = 0; k < 3; ++k) {
         uint v = indices[draw.first_index + 3 * gl_PrimitiveID + k] + uint(draw.vertex_offset);
         uint o = v * SB_VERTEX_FLOATS;
         vec4 clip = draw.mvp * vec4(vertices[o], vertices[o + 1], vertices[o + 2], 1.0);
-        // The same viewport mapping as the rasterizer (upright, SPEC §1). A vertex behind
-        // the eye (w <= 0) gives a meaningless point, but the result stays a unit normal.
+        // The viewport mapping of the rasterizer (upright, SPEC §1). A vertex behind the
+        // eye (w <= 0, near-plane clipped) gives a meaningless point; the weights are then
+        // clamped below, so the result stays finite and in range.
         float w = abs(clip.w) > 1e-30 ? clip.w : 1e-30;
         win[k] = vec2((clip.x / w) * 0.5 + 0.5, 0.5 - (clip.y / w) * 0.5) * frame.viewport.xy;
-        nrm[k] = normalize(draw.normal * vec3(vertices[o + 3], vertices[o + 4], vertices[o + 5]));
+        t.n[k] = normalize(draw.normal * vec3(vertices[o + 3], vertices[o + 4], vertices[o + 5]));
     }
-    // Barycentric weights as signed sub-areas; their common scale does not matter.
-    float w0 = (win[1].x - p.x) * (win[2].y - p.y) - (win[2].x - p.x) * (win[1].y - p.y);
-    float w1 = (win[2].x - p.x) * (win[0].y - p.y) - (win[0].x - p.x) * (win[2].y - p.y);
-    float w2 = (win[0].x - p.x) * (win[1].y - p.y) - (win[1].x - p.x) * (win[0].y - p.y);
-    float area = w0 + w1 + w2;
-    if (area < 0.0) { w0 = -w0; w1 = -w1; w2 = -w2; }
-    if (w0 >= w1 && w0 >= w2) return nrm[0];
-    return w1 >= w2 ? nrm[1] : nrm[2];
+    // Signed sub-areas opposite each vertex.
+    vec3 a = vec3((win[1].x - p.x) * (win[2].y - p.y) - (win[2].x - p.x) * (win[1].y - p.y),
+                  (win[2].x - p.x) * (win[0].y - p.y) - (win[0].x - p.x) * (win[2].y - p.y),
+                  (win[0].x - p.x) * (win[1].y - p.y) - (win[1].x - p.x) * (win[0].y - p.y));
+    float area = a.x + a.y + a.z;
+    a = area != 0.0 ? max(a / area, vec3(0.0)) : vec3(1.0, 0.0, 0.0);
+    float sum = a.x + a.y + a.z;
+    t.weight = sum > 0.0 && !isnan(sum) ? a / sum : vec3(1.0, 0.0, 0.0);
+    return t;
 }
 
-// Linear interpolation normalized, with the project rule for near-zero lengths.
+vec3 largest_weight_normal(TriangleAt t) {
+    if (t.weight.x >= t.weight.y && t.weight.x >= t.weight.z) return t.n[0];
+    return t.weight.y >= t.weight.z ? t.n[1] : t.n[2];
+}
+
+// Phong's normal from the triangle (SPEC §3 with the project rule).
+vec3 phong_normal_exact() {
+    TriangleAt t = triangle_at_fragment();
+    vec3 n = t.weight.x * t.n[0] + t.weight.y * t.n[1] + t.weight.z * t.n[2];
+    float len = length(n);
+    return len >= SB_PHONG_MIN_LENGTH ? n / len : largest_weight_normal(t);
+}
+
+// The rasterizer's normal, normalized, unless it is unusable (short or NaN).
 vec3 phong_normal(vec3 n) {
     float len = length(n);
-    return len >= SB_PHONG_MIN_LENGTH ? n / len : largest_weight_normal();
+    return len >= SB_PHONG_MIN_LENGTH ? n / len : phong_normal_exact(); // NaN fails the test
 }

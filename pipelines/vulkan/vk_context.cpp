@@ -372,3 +372,17 @@ std::vector<std::string> features_used() {
 }
 
 } // namespace sb::vk
+
+namespace sb::vk {
+void emit_debug_message(Context &ctx, VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                        VkDebugUtilsMessageTypeFlagsEXT type) {
+    Context::State &c = ctx.state();
+    if (!c.messenger) return;
+    auto submit = reinterpret_cast<PFN_vkSubmitDebugUtilsMessageEXT>(
+        vkGetInstanceProcAddr(c.instance, "vkSubmitDebugUtilsMessageEXT"));
+    if (!submit) return;
+    VkDebugUtilsMessengerCallbackDataEXT data{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CALLBACK_DATA_EXT};
+    data.pMessage = "shadebench self-test message (expected)";
+    submit(c.instance, severity, type, &data);
+}
+} // namespace sb::vk

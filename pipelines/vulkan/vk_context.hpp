@@ -36,3 +36,10 @@ struct Context::State {
 int find_memory_type(const Context::State &c, uint32_t type_bits, VkMemoryPropertyFlags want);
 
 } // namespace sb::vk
+
+namespace sb::vk {
+// Sends one message of the given type and severity through the validation messenger (a
+// no-op without validation), so tests can check that the counter counts what it should.
+void emit_debug_message(Context &ctx, VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                        VkDebugUtilsMessageTypeFlagsEXT type);
+} // namespace sb::vk

@@ -13,6 +13,7 @@
 #include "scene.hpp"
 #include "soft.h"
 #include "vk_backend.hpp"
+#include "vk_context.hpp"
 #include "vk_test_util.hpp"
 
 namespace {
@@ -65,11 +66,17 @@ Frame render_both(const sb_scene &s, sb_interp interp, int w, int h) {
 }
 
 void expect_in_range(const sb_scene &s, const sb::vk::Readback &r) {
-    double hi = s.material.ka + s.material.kd + s.material.ks + 1e-5;
+    // 1e-4 of slack: lavapipe interpolates from its unsnapped float positions, so a pixel at
+    // a triangle's edge can see the vertex shades extrapolated by a hair (-2e-5 was seen).
+    double hi = s.material.ka + s.material.kd + s.material.ks + 1e-4;
     size_t bad = 0;
     for (size_t i = 0; i < r.shade.size(); ++i)
-        if (r.covered[i] && !(r.shade[i] >= -1e-6 && r.shade[i] <= hi)) ++bad;
-        else if (!r.covered[i] && r.shade[i] != 0.0f) ++bad;
+        if ((r.covered[i] && !(r.shade[i] >= -1e-4 && r.shade[i] <= hi)) ||
+            (!r.covered[i] && r.shade[i] != 0.0f)) {
+            if (++bad <= 3)
+                std::printf("    bad pixel (%zu, %zu): shade %.9g covered %d\n", i % size_t(r.width),
+                            i / size_t(r.width), double(r.shade[i]), int(r.covered[i]));
+        }
     EXPECT_EQ(bad, 0u) << "shades not finite / out of [0, ka+kd+ks], or nonzero where uncovered";
 }
 
@@ -209,10 +216,44 @@ TEST_F(Vk, CrossBackendDenseMesh) {
 TEST_F(Vk, NearPlaneClipped) {
     sbt::OwnedScene s;
     sbt::sphere_scene(s, 4, 256, 256);
-    const double eye[3] = {0.0, 0.0, 1.2}, target[3] = {0, 0, -1}, light[3] = {0.2, 0.5, 1.0};
-    sbt::set_camera(s.desc, eye, target, 60.0, 256, 256, light); // near = 0.5 cuts the sphere
+    // near = 0.5 cuts the sphere at z = 0.8, a rim 50 degrees off axis: inside a 120 degree view.
+    const double eye[3] = {0.0, 0.0, 1.3}, target[3] = {0, 0, -1}, light[3] = {0.2, 0.5, 1.0};
+    sbt::set_camera(s.desc, eye, target, 120.0, 256, 256, light);
     s.desc.cull = SB_CULL_NONE;
-    for (sb_interp interp : kInterps) expect_agree(s.desc, interp, 256, 256, "near-clipped");
+    for (sb_interp interp : kInterps) {
+        Frame f = render_both(s.desc, interp, 256, 256);
+        size_t clipped = 0;
+        for (uint8_t k : f.soft_skip) clipped += (k & SB_SKIP_CLIPPED) != 0;
+        EXPECT_GT(clipped, 100u) << "the scene must show near-clipped triangles";
+        sbt::Compare c = sbt::compare(f.n, f.vk.shade.data(), f.vk.covered.data(),
+                                      f.soft_shade.data(), f.soft_cov.data(), f.soft_skip.data());
+        std::printf("  near-clipped %s: %s\n", sb_interp_name(interp), c.str().c_str());
+        EXPECT_TRUE(c.coverage_ok()) << c.str();
+        EXPECT_TRUE(c.shade_ok()) << c.str(); // on the pixels not skipped
+        expect_in_range(s.desc, f.vk);         // everywhere, clipped pixels included
+    }
+}
+
+// Inside a sphere: every pixel covered, triangles clipped by two viewport planes at each
+// image corner. Mesa 22.3's clipper makes NaN noperspective attributes there; the
+// shaders redo the interpolation from the triangle (spirv/fallback.glsl).
+TEST_F(Vk, ImageCornersClippedTwice) {
+    sbt::OwnedScene s;
+    sbt::sphere_scene(s, 4, 256, 256);
+    // The light behind the far wall, whose outward normals face away from the eye.
+    const double eye[3] = {0.0, 0.0, 0.2}, target[3] = {0, 0, -1}, light[3] = {0.2, 0.5, -1.0};
+    sbt::set_camera(s.desc, eye, target, 60.0, 256, 256, light);
+    s.desc.cull = SB_CULL_NONE;
+    for (sb_interp interp : kInterps) {
+        Frame f = render_both(s.desc, interp, 256, 256);
+        sbt::Compare c = sbt::compare(f.n, f.vk.shade.data(), f.vk.covered.data(),
+                                      f.soft_shade.data(), f.soft_cov.data(), f.soft_skip.data());
+        std::printf("  inside-sphere %s: %s\n", sb_interp_name(interp), c.str().c_str());
+        EXPECT_EQ(c.union_px, 256u * 256u);
+        EXPECT_TRUE(c.coverage_ok()) << c.str();
+        EXPECT_TRUE(c.shade_ok()) << c.str();
+        expect_in_range(s.desc, f.vk);
+    }
 }
 
 // --normals: unit normals on covered pixels, zeros elsewhere, for every interpolant.
@@ -400,4 +441,21 @@ TEST_F(Vk, VulkanBackendByIndexAndName) {
     o.device = std::to_string(sb::vk::device_info(*by_name).index);
     auto by_index = sb::vk::create_context(o);
     EXPECT_EQ(sb::vk::device_info(*by_index).name, sb::vk::device_info(*by_name).name);
+}
+
+// The messenger counts validation errors and warnings, and lets performance hints pass.
+TEST_F(Vk, ValidationMessengerCounts) {
+    sb::vk::DeviceOptions o;
+    o.validation = true;
+    auto ctx = sb::vk::create_context(o);
+    ASSERT_TRUE(sb::vk::validation_enabled(*ctx));
+    EXPECT_EQ(sb::vk::validation_messages(*ctx), 0);
+    sb::vk::emit_debug_message(*ctx, VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT,
+                               VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT);
+    EXPECT_EQ(sb::vk::validation_messages(*ctx), 0);
+    sb::vk::emit_debug_message(*ctx, VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT,
+                               VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT);
+    sb::vk::emit_debug_message(*ctx, VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT,
+                               VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT);
+    EXPECT_EQ(sb::vk::validation_messages(*ctx), 2);
 }
