@@ -8,3 +8,7 @@ add_library(sb_meshes STATIC
   analytic.cpp)
 target_include_directories(sb_meshes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sb_meshes PUBLIC sb_soft tomlplusplus::tomlplusplus OpenMeshCore OpenMeshTools)
+if(SB_FUZZ)
+  # Coverage instrumentation for the libFuzzer targets in tests/meshes.
+  target_compile_options(sb_meshes PRIVATE -fsanitize=fuzzer-no-link)
+endif()

@@ -185,3 +185,41 @@ TEST(Loader, OffCommentsColoursAndCountsOnTheHeaderLine)
 }
 
 } // namespace
+
+namespace {
+
+// The scene files of meshes/scenes/ that this area owns load through the scene parser;
+// the real-model ones are skipped (MissingModel) when scripts/fetch_models.sh has not run.
+class SceneFile : public ::testing::TestWithParam<const char *> {};
+
+TEST_P(SceneFile, Loads)
+{
+    const std::string path = std::string(SB_MESH_CACHE_DIR) + "/../scenes/" + GetParam() + ".toml";
+    sb::Scene s;
+    try {
+        s = sb::load_scene(path);
+    } catch (const sb::MissingModel &e) {
+        GTEST_SKIP() << e.what();
+    }
+    EXPECT_EQ(s.name, GetParam());
+    ASSERT_EQ(s.meshes.size(), 1u);
+    EXPECT_GT(s.triangle_count(), 200u);
+    const sb::MeshData &m = s.meshes[0];
+    if (s.has_generator()) {
+        EXPECT_FALSE(m.shape.kind.empty());
+    }
+    for (auto &w : m.warnings)
+        ADD_FAILURE() << path << ": warning: " << w;
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, SceneFile,
+                         ::testing::Values("sphere", "sphere-specular", "torus", "bunny", "fandisk"),
+                         [](const auto &info) {
+                             std::string n = info.param;
+                             for (char &c : n)
+                                 if (c == '-')
+                                     c = '_';
+                             return n;
+                         });
+
+} // namespace
