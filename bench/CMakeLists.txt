@@ -6,6 +6,7 @@ add_library(sb_bench STATIC
   cmd_render.cpp
   cmd_sweep.cpp
   cmd_stability.cpp
+  stability_table.cpp
   cmd_info.cpp)
 target_include_directories(sb_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sb_bench PUBLIC sb_soft sb_meshes PNG::PNG nlohmann_json::nlohmann_json)

@@ -1,7 +1,50 @@
-// TEMPORARY: replaced by the implementation of `shadebench stability`.
+// shadebench stability (SPEC §5, issue 6): the EA span recurrence's error table.
 #include <cstdio>
+#include <string>
+#include <sys/stat.h>
+
+#include "args.hpp"
 #include "commands.hpp"
-int sb::cmd_stability(int, char **) {
-    std::fputs("shadebench stability: not built yet\n", stderr);
-    return 1;
+#include "stability_table.hpp"
+
+namespace {
+const char kHelp[] =
+    "usage: shadebench stability --out DIR\n"
+    "\n"
+    "Writes DIR/stability.csv: the EA span recurrence's error against the exact slerp\n"
+    "(double), for span lengths 16 ... 16384 px and span angles 1e-6 rad ... 179 deg.\n"
+    "Methods: 'shipped' (the C path's Reinsch-form recurrence restarted every 64 px;\n"
+    "float32 is the real kernel, float64 the same algorithm in double) and 'two-term'\n"
+    "(the plain Chebyshev recurrence n[k+1] = 2 cos(w) n[k] - n[k-1], no restarts).\n"
+    "Columns: schema_version, method, precision, span_px, angle_rad, angle_deg,\n"
+    "restart_px, max_err, rms_err (on the shade, kd = 1), max_normal_err, rms_normal_err\n"
+    "(Euclidean error of the interpolated normal), error_measure.\n"
+    "Exit codes: 0 success, 1 run failure, 2 bad usage.\n";
+}
+
+int sb::cmd_stability(int argc, char **argv) {
+    try {
+        for (int i = 1; i < argc; ++i)
+            if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+                std::fputs(kHelp, stdout);
+                return 0;
+            }
+        Args args(argc, argv, {}, {"--out"});
+        std::string dir = args.need("--out");
+        struct stat st;
+        if (stat(dir.c_str(), &st) != 0) {
+            if (mkdir(dir.c_str(), 0777) != 0)
+                throw RunError(1, "stability: cannot create " + dir);
+        } else if (!S_ISDIR(st.st_mode)) {
+            throw RunError(2, "stability: --out " + dir + " is not a directory");
+        }
+        write_stability_csv(dir + "/stability.csv", stability_table());
+        return 0;
+    } catch (const RunError &e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return e.exit_code;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "stability: %s\n", e.what());
+        return 1;
+    }
 }
