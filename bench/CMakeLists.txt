@@ -5,6 +5,12 @@ add_library(sb_bench STATIC
   runner.cpp
   cmd_render.cpp
   cmd_sweep.cpp
+  sweep_config.cpp
+  sweep_csv.cpp
+  sweep_meta.cpp
+  sweep_metrics.cpp
+  sweep_progress.cpp
+  sweep_run.cpp
   cmd_stability.cpp
   stability_table.cpp
   cmd_info.cpp)
@@ -14,6 +20,12 @@ if(TARGET sb_vulkan)
   target_link_libraries(sb_bench PUBLIC sb_vulkan)
   target_compile_definitions(sb_bench PUBLIC SB_HAVE_VULKAN=1)
 endif()
+# For meta.json (sweep_meta.cpp).
+target_compile_definitions(sb_bench PRIVATE
+  SB_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  SB_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  SB_VERSION="${PROJECT_VERSION}"
+  SB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_executable(shadebench main.cpp)
 set_target_properties(shadebench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(shadebench PRIVATE sb_bench)

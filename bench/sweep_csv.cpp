@@ -1,0 +1,165 @@
+#include "sweep_csv.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fcntl.h>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace sb {
+namespace {
+
+[[noreturn]] void fail(const std::string &path, const std::string &what) {
+    throw std::runtime_error(path + ": " + what);
+}
+
+void write_all(int fd, const std::string &data, const std::string &path) {
+    size_t off = 0;
+    while (off < data.size()) {
+        ssize_t n = ::write(fd, data.data() + off, data.size() - off);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            fail(path, std::string("write failed: ") + std::strerror(errno));
+        }
+        off += size_t(n);
+    }
+}
+
+std::string slurp(const std::string &path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) fail(path, "cannot open");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+} // namespace
+
+std::string csv_field(const std::string &s) {
+    std::string v = s;
+    for (char &c : v)
+        if (c == '\n' || c == '\r') c = ' ';
+    if (v.find_first_of(",\"") == std::string::npos) return v;
+    std::string q = "\"";
+    for (char c : v) {
+        if (c == '"') q += '"';
+        q += c;
+    }
+    return q + "\"";
+}
+
+std::string csv_line(const CsvRow &row) {
+    std::string s;
+    for (size_t i = 0; i < row.size(); ++i) {
+        if (i) s += ',';
+        s += csv_field(row[i]);
+    }
+    return s + "\n";
+}
+
+bool csv_parse_line(const std::string &line, CsvRow &out) {
+    out.clear();
+    std::string cur;
+    bool quoted = false;
+    for (size_t i = 0; i < line.size(); ++i) {
+        char c = line[i];
+        if (quoted) {
+            if (c == '"') {
+                if (i + 1 < line.size() && line[i + 1] == '"') {
+                    cur += '"';
+                    ++i;
+                } else {
+                    quoted = false;
+                }
+            } else {
+                cur += c;
+            }
+        } else if (c == '"') {
+            quoted = true;
+        } else if (c == ',') {
+            out.push_back(cur);
+            cur.clear();
+        } else {
+            cur += c;
+        }
+    }
+    out.push_back(cur);
+    return !quoted;
+}
+
+void CsvTable::create() const {
+    int fd = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0) fail(path_, std::string("cannot create: ") + std::strerror(errno));
+    write_all(fd, csv_line(header_), path_);
+    ::fsync(fd);
+    ::close(fd);
+}
+
+bool CsvTable::repair() const {
+    std::string data = slurp(path_);
+    size_t keep = data.rfind('\n');
+    keep = keep == std::string::npos ? 0 : keep + 1;
+    std::string first = data.substr(0, data.find('\n'));
+    if (keep == 0 || first + "\n" != csv_line(header_))
+        fail(path_, "header differs from this shadebench's (schema_version 1); not resuming");
+    if (keep == data.size()) return false;
+    if (::truncate(path_.c_str(), off_t(keep)) != 0) fail(path_, std::string("truncate failed: ") + std::strerror(errno));
+    return true;
+}
+
+std::vector<CsvRow> CsvTable::read() const {
+    std::ifstream in(path_);
+    if (!in) fail(path_, "cannot open");
+    std::vector<CsvRow> rows;
+    std::string line;
+    size_t lineno = 0;
+    while (std::getline(in, line)) {
+        if (++lineno == 1) continue;
+        CsvRow r;
+        if (!csv_parse_line(line, r) || r.size() != header_.size())
+            fail(path_, "line " + std::to_string(lineno) + ": malformed row");
+        rows.push_back(std::move(r));
+    }
+    return rows;
+}
+
+size_t CsvTable::remove_if(const std::function<bool(const CsvRow &)> &drop) const {
+    std::vector<CsvRow> rows = read();
+    std::string out = csv_line(header_);
+    size_t dropped = 0;
+    for (const CsvRow &r : rows) {
+        if (drop(r)) ++dropped;
+        else out += csv_line(r);
+    }
+    if (!dropped) return 0;
+    std::string tmp = path_ + ".tmp";
+    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0) fail(tmp, std::string("cannot create: ") + std::strerror(errno));
+    write_all(fd, out, tmp);
+    ::fsync(fd);
+    ::close(fd);
+    if (std::rename(tmp.c_str(), path_.c_str()) != 0) fail(path_, std::string("rename failed: ") + std::strerror(errno));
+    return dropped;
+}
+
+void CsvTable::append(const std::vector<CsvRow> &rows) const {
+    std::string data;
+    for (const CsvRow &r : rows) data += csv_line(r);
+    int fd = ::open(path_.c_str(), O_WRONLY | O_APPEND);
+    if (fd < 0) fail(path_, std::string("cannot open for append: ") + std::strerror(errno));
+    write_all(fd, data, path_);
+    ::fsync(fd);
+    ::close(fd);
+}
+
+int CsvTable::column(const std::string &name) const {
+    for (size_t i = 0; i < header_.size(); ++i)
+        if (header_[i] == name) return int(i);
+    return -1;
+}
+
+} // namespace sb
