@@ -36,8 +36,10 @@ void main() {
         if (c.w <= 0.0 || c.z < 0.0) clipped = true;
         float w = c.w > 0.0 ? c.w : 1.0;
         // The viewport transform (upright: y_w = (1 - y_ndc) H/2, SPEC §1).
-        win[k] = vec2(snap((c.x / w) * (0.5 * frame.viewport.x) + 0.5 * frame.viewport.x),
-                      snap((c.y / w) * (-0.5 * frame.viewport.y) + 0.5 * frame.viewport.y));
+        // Clip x, y carry the viewport extension 1/K (a power of two: exact); undo it.
+        float k_ext = frame.viewport.z;
+        win[k] = vec2(snap((c.x / w) * k_ext * (0.5 * frame.viewport.x) + 0.5 * frame.viewport.x),
+                      snap((c.y / w) * k_ext * (-0.5 * frame.viewport.y) + 0.5 * frame.viewport.y));
     }
     // Sort by y, top first; a stable three-element network keeps input order on ties.
     int i0 = 0, i1 = 1, i2 = 2, tmp;

@@ -1,19 +1,21 @@
 // spirv/fallback.glsl: recomputing a fragment's interpolation from its triangle, for the
 // rare fragments where the rasterizer's interpolated attributes cannot be used.
 //
-// Two cases, both rare, so this costs nothing in the common case (unlike passing
-// barycentrics through a geometry shader on every triangle, which the missing
-// VK_KHR_fragment_shader_barycentric would otherwise require):
 // - The Phong project rule of SPEC §3: where the linearly interpolated normal is shorter
 //   than 1e-6 (near-opposite vertex normals), use the normal of the vertex with the
-//   largest barycentric weight.
+//   largest barycentric weight. Without VK_KHR_fragment_shader_barycentric (lavapipe has
+//   none) the weights are recomputed here: gl_PrimitiveID indexes the index and vertex
+//   buffers, bound as storage buffers.
 // - Mesa 22.3's clipper (draw_pipe_clip.c, interp()) computes the noperspective weight of
 //   a vertex it creates as (dst - out) / (in - out) in NDC; when a triangle is clipped by
-//   two viewport planes at an image corner, the second clip edge lies on the first plane,
-//   both ends have the same NDC coordinate, and the weight is 0/0: the attributes become
-//   NaN on a few corner pixels. There the interpolation is redone here, exactly.
+//   two viewport planes, the second clip edge lies on the first plane, both ends have the
+//   same NDC coordinate, and the weight is 0/0: NaN attributes on a few pixels at image
+//   corners. The renderer extends the viewport far beyond the image (vk_renderer.cpp), so
+//   this needs a triangle reaching K image sizes out; where it still happens, the exact
+//   fallback redoes the interpolation, or without it the value is replaced (documented).
 //
-// gl_PrimitiveID indexes the index and vertex buffers, bound as storage buffers.
+// The exact path is compiled in only where EXACT_FALLBACK is set (see shared.h): lavapipe
+// executes both sides of a branch under a mask, so its mere presence costs every fragment.
 layout(set = 0, binding = SB_BINDING_INDICES, std430) readonly buffer Indices { uint indices[]; };
 layout(set = 0, binding = SB_BINDING_VERTICES, std430) readonly buffer Vertices { float vertices[]; };
 
@@ -34,7 +36,8 @@ TriangleAt triangle_at_fragment() {
         // eye (w <= 0, near-plane clipped) gives a meaningless point; the weights are then
         // clamped below, so the result stays finite and in range.
         float w = abs(clip.w) > 1e-30 ? clip.w : 1e-30;
-        win[k] = vec2((clip.x / w) * 0.5 + 0.5, 0.5 - (clip.y / w) * 0.5) * frame.viewport.xy;
+        win[k] = vec2((clip.x / w) * frame.viewport.z * 0.5 + 0.5,
+                      0.5 - (clip.y / w) * frame.viewport.z * 0.5) * frame.viewport.xy;
         t.n[k] = normalize(draw.normal * vec3(vertices[o + 3], vertices[o + 4], vertices[o + 5]));
     }
     // Signed sub-areas opposite each vertex.
@@ -64,5 +67,8 @@ vec3 phong_normal_exact() {
 // The rasterizer's normal, normalized, unless it is unusable (short or NaN).
 vec3 phong_normal(vec3 n) {
     float len = length(n);
-    return len >= SB_PHONG_MIN_LENGTH ? n / len : phong_normal_exact(); // NaN fails the test
+    if (len >= SB_PHONG_MIN_LENGTH) return n / len; // NaN fails the test
+    // Without EXACT_FALLBACK the host has proven |n| >= 0.57 on every triangle, so only a
+    // NaN from the clipper gets here: the view direction, unit and finite.
+    return EXACT_FALLBACK ? phong_normal_exact() : vec3(0.0, 0.0, 1.0);
 }

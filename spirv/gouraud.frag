@@ -12,14 +12,14 @@ layout(location = 1) out vec4 out_normal; // the normalized linear interpolation
 #endif
 
 // The vertex shades interpolated from the triangle: only where the rasterizer's value is
-// NaN (see fallback.glsl: Mesa's clipper at image corners).
+// NaN (see fallback.glsl: Mesa's clipper at image corners); 0 without EXACT_FALLBACK.
 float gouraud_exact() {
     TriangleAt t = triangle_at_fragment();
     return t.weight.x * shade(t.n[0]) + t.weight.y * shade(t.n[1]) + t.weight.z * shade(t.n[2]);
 }
 
 void main() {
-    out_shade = vec4(isnan(v_shade) ? gouraud_exact() : v_shade, 0.0, 0.0, 1.0);
+    out_shade = vec4(isnan(v_shade) ? (EXACT_FALLBACK ? gouraud_exact() : 0.0) : v_shade, 0.0, 0.0, 1.0);
 #ifdef SB_NORMALS
     out_normal = vec4(phong_normal(v_normal), 0.0);
 #endif

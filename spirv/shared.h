@@ -11,6 +11,12 @@
 #define SB_SPEC_HAS_KA 0
 #define SB_SPEC_HAS_KD 1
 #define SB_SPEC_HAS_KS 2
+// On only for scenes with a triangle whose vertex normals make more than 90 degrees
+// (otherwise |sum b_i n_i| >= 1/sqrt(3) and the Phong rule can never trigger): the exact
+// fallback of fallback.glsl. lavapipe runs both sides of every branch under a mask, so the
+// fallback's storage-buffer reads would cost every fragment (measured: phong 2.5x bare
+// with it, 1.1x without); a specialization constant removes the code instead.
+#define SB_SPEC_EXACT_FALLBACK 3
 
 // Descriptor set 0.
 #define SB_BINDING_FRAME 0    // uniform SbFrame
@@ -46,7 +52,7 @@ struct Frame {
     float light[4];    // L, eye space, unit
     float half_vec[4]; // H = normalize(L + V), eye space
     float material[4]; // ka, kd, ks, shininess
-    float viewport[4]; // W, H, 0, 0
+    float viewport[4]; // W, H, K, 0: K the viewport extension (see vk_renderer.cpp)
 };
 static_assert(sizeof(Frame) == 64, "Frame must match the GLSL block");
 } // namespace sb::vk::gpu
@@ -68,6 +74,7 @@ layout(set = 0, binding = SB_BINDING_FRAME, std140) uniform Frame {
 layout(constant_id = SB_SPEC_HAS_KA) const bool HAS_KA = false;
 layout(constant_id = SB_SPEC_HAS_KD) const bool HAS_KD = true;
 layout(constant_id = SB_SPEC_HAS_KS) const bool HAS_KS = false;
+layout(constant_id = SB_SPEC_EXACT_FALLBACK) const bool EXACT_FALLBACK = false;
 #endif
 
 #endif

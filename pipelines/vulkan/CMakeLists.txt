@@ -8,11 +8,6 @@ add_library(sb_vulkan STATIC
 target_include_directories(sb_vulkan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(sb_vulkan PUBLIC Vulkan::Vulkan sb_soft PRIVATE sb_spirv)
 
-# The cost budget of issue 3: bare vs gouraud / phong / ea on a 20k-triangle sphere.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vk_costbench.cpp)
-  add_executable(vk_costbench vk_costbench.cpp)
-  target_link_libraries(vk_costbench PRIVATE sb_vulkan)
-endif()
 # `VkFooCreateInfo info{VK_STRUCTURE_TYPE_FOO}` value-initialises the rest of the struct,
 # which is the idiom of the Vulkan samples and niagara; -Wextra flags it needlessly.
 target_compile_options(sb_vulkan PRIVATE -Wno-missing-field-initializers)

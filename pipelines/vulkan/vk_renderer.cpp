@@ -129,7 +129,7 @@ VkShaderModule make_module(VkDevice d, const SpirvModule &m) {
 
 // Object -> Vulkan clip for one mesh, and the eye-space normal matrix (SPEC §1).
 void mesh_matrices(const sb_scene &scene, const sb_mesh &mesh, int width, int height,
-                   size_t mesh_index, gpu::DrawPush &push) {
+                   double k_ext, size_t mesh_index, gpu::DrawPush &push) {
     double to_clip[16], mv[16], mvp[16];
     if (scene.camera.kind == SB_CAMERA_SCREEN) {
         // Window pixels (y down) and depth in [0,1] -> GL clip, which the viewport below
@@ -149,7 +149,12 @@ void mesh_matrices(const sb_scene &scene, const sb_mesh &mesh, int width, int he
     sb_mat_mul(mvp, to_clip, mv);
     // GL clip z in [-w, w] -> Vulkan's [0, w]: z' = (z + w)/2, folded into the matrix in
     // double. The near plane z = -w stays the clip plane z' = 0.
-    for (int col = 0; col < 4; ++col) mvp[col * 4 + 2] = 0.5 * (mvp[col * 4 + 2] + mvp[col * 4 + 3]);
+    // Clip x, y scaled by 1/K for the extended viewport (K a power of two, so exact).
+    for (int col = 0; col < 4; ++col) {
+        mvp[col * 4 + 2] = 0.5 * (mvp[col * 4 + 2] + mvp[col * 4 + 3]);
+        mvp[col * 4 + 0] /= k_ext;
+        mvp[col * 4 + 1] /= k_ext;
+    }
     for (int i = 0; i < 16; ++i) push.mvp[i] = float(mvp[i]);
     double n3[9];
     if (sb_mat_normal(n3, mv) != 0)
@@ -159,6 +164,26 @@ void mesh_matrices(const sb_scene &scene, const sb_mesh &mesh, int width, int he
         for (int r = 0; r < 3; ++r) push.normal[col * 4 + r] = float(n3[col * 3 + r]);
         push.normal[col * 4 + 3] = 0.0f;
     }
+}
+
+// True when some triangle has two vertex normals more than 90 degrees apart (in eye space).
+// Otherwise every pair has n_i.n_j >= 0, so |sum b_i n_i|^2 >= sum b_i^2 >= 1/3 and the
+// Phong rule (|n| < 1e-6) cannot trigger: the exact fallback is left out (shared.h).
+bool may_need_phong_rule(const sb_mesh &mesh, const float normal3[12]) {
+    std::vector<float> eye(3 * mesh.vertex_count);
+    for (size_t v = 0; v < mesh.vertex_count; ++v) {
+        const double *n = mesh.normals + 3 * v;
+        for (int r = 0; r < 3; ++r)
+            eye[3 * v + r] = float(normal3[r] * n[0] + normal3[4 + r] * n[1] + normal3[8 + r] * n[2]);
+    }
+    auto dot = [&](uint32_t a, uint32_t b) {
+        return eye[3 * a] * eye[3 * b] + eye[3 * a + 1] * eye[3 * b + 1] + eye[3 * a + 2] * eye[3 * b + 2];
+    };
+    for (size_t t = 0; t < mesh.triangle_count; ++t) {
+        const uint32_t *ix = mesh.indices + 3 * t;
+        if (dot(ix[0], ix[1]) < 0 || dot(ix[1], ix[2]) < 0 || dot(ix[0], ix[2]) < 0) return true;
+    }
+    return false;
 }
 
 } // namespace
@@ -181,6 +206,8 @@ struct Renderer::State {
     size_t triangles = 0;
     bool drawn = false;
     bool timestamps = false;
+    bool exact_fallback = false; // SB_SPEC_EXACT_FALLBACK
+    double k_ext = 1.0;          // viewport extension, see make_pipeline()
     Buffer vertices, indices, frame, read_colour, read_normal;
     Image colour, normal, depth;
     VkRenderPass render_pass = VK_NULL_HANDLE;
@@ -259,6 +286,18 @@ void Renderer::State::upload(const sb_scene &scene) {
     }
     if (nv > size_t(INT32_MAX) || ni > size_t(UINT32_MAX))
         throw Failure(2, "vulkan: the scene has too many vertices or triangles for 32-bit indices");
+    // The viewport extension K: the largest power of two up to 64 whose K*W x K*H viewport,
+    // centred on the image, the device allows (see make_pipeline()).
+    const VkPhysicalDeviceLimits &l = c.props.limits;
+    for (double k = 64; k > 1; k /= 2) {
+        double vw = k * width, vh = k * height;
+        if (vw <= l.maxViewportDimensions[0] && vh <= l.maxViewportDimensions[1] &&
+            (1 - k) * width / 2 >= l.viewportBoundsRange[0] && (1 + k) * width / 2 <= l.viewportBoundsRange[1] &&
+            (1 - k) * height / 2 >= l.viewportBoundsRange[0] && (1 + k) * height / 2 <= l.viewportBoundsRange[1]) {
+            k_ext = k;
+            break;
+        }
+    }
     create_buffer(c, vertices, nv * SB_VERTEX_FLOATS * sizeof(float),
                   VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, false);
     create_buffer(c, indices, ni * sizeof(uint32_t),
@@ -279,7 +318,9 @@ void Renderer::State::upload(const sb_scene &scene) {
             }
         std::memcpy(ix + i_at, mesh.indices, 3 * mesh.triangle_count * sizeof(uint32_t));
         DrawCall dc;
-        mesh_matrices(scene, mesh, width, height, m, dc.push);
+        mesh_matrices(scene, mesh, width, height, k_ext, m, dc.push);
+        if (!exact_fallback && (pipeline == Pipeline::gouraud || pipeline == Pipeline::phong))
+            exact_fallback = may_need_phong_rule(mesh, dc.push.normal);
         dc.push.first_index = int32_t(i_at);
         dc.push.vertex_offset = int32_t(v_at);
         dc.index_count = uint32_t(3 * mesh.triangle_count);
@@ -300,6 +341,7 @@ void Renderer::State::upload(const sb_scene &scene) {
     f.material[3] = float(scene.material.shininess);
     f.viewport[0] = float(width);
     f.viewport[1] = float(height);
+    f.viewport[2] = float(k_ext);
     std::memcpy(frame.mapped, &f, sizeof f);
 }
 
@@ -430,12 +472,13 @@ void Renderer::State::make_pipeline(const sb_scene &scene) {
     VK_CHECK(vkCreatePipelineLayout(c.device, &pli, nullptr, &layout));
 
     // SPEC §2: a lighting term whose coefficient is 0 is compiled out.
-    VkBool32 spec_values[3] = {scene.material.ka != 0.0, scene.material.kd != 0.0,
-                               scene.material.ks != 0.0};
-    VkSpecializationMapEntry entries[3] = {{SB_SPEC_HAS_KA, 0, sizeof(VkBool32)},
+    VkBool32 spec_values[4] = {scene.material.ka != 0.0, scene.material.kd != 0.0,
+                               scene.material.ks != 0.0, exact_fallback};
+    VkSpecializationMapEntry entries[4] = {{SB_SPEC_HAS_KA, 0, sizeof(VkBool32)},
                                            {SB_SPEC_HAS_KD, 4, sizeof(VkBool32)},
-                                           {SB_SPEC_HAS_KS, 8, sizeof(VkBool32)}};
-    VkSpecializationInfo spec{3, entries, sizeof spec_values, spec_values};
+                                           {SB_SPEC_HAS_KS, 8, sizeof(VkBool32)},
+                                           {SB_SPEC_EXACT_FALLBACK, 12, sizeof(VkBool32)}};
+    VkSpecializationInfo spec{4, entries, sizeof spec_values, spec_values};
 
     PipelineShaders sh = shaders_for(pipeline, want_normals);
     VkShaderModule modules[3] = {};
@@ -471,7 +514,14 @@ void Renderer::State::make_pipeline(const sb_scene &scene) {
         // The upright image (SPEC §1) by a negative viewport height: y_w = (1 - y_ndc) H/2,
         // row 0 on top, so the rasterizer's top-left rule is the SPEC's, in y-down window
         // coordinates. Never by flipping pixels after readback.
-        VkViewport viewport{0.0f, float(height), float(width), -float(height), 0.0f, 1.0f};
+        //
+        // The viewport is also K times the image, centred on it, with clip x, y scaled by
+        // 1/K (mesh_matrices()), and the scissor is the image: the same window coordinates
+        // bit for bit (K is a power of two), but lavapipe's clipper no longer clips at the
+        // image border. That avoids its re-snapped border pixels (SPEC §1) and the NaN
+        // attributes it makes for triangles clipped at an image corner (fallback.glsl).
+        const float k = float(k_ext), w = float(width), h = float(height);
+        VkViewport viewport{(1.0f - k) * w / 2, (1.0f + k) * h / 2, k * w, -k * h, 0.0f, 1.0f};
         VkRect2D scissor{{0, 0}, {uint32_t(width), uint32_t(height)}};
         VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
         vp.viewportCount = 1;

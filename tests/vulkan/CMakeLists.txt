@@ -12,3 +12,8 @@ add_test(NAME vulkan.lavapipe.validation COMMAND vk_tests)
 set_tests_properties(vulkan.lavapipe PROPERTIES ENVIRONMENT "${sb_vk_env}" TIMEOUT 900)
 set_tests_properties(vulkan.lavapipe.validation PROPERTIES
   ENVIRONMENT "${sb_vk_env};SB_VK_VALIDATION=1" TIMEOUT 1800)
+
+# The cost budget of issue 3 (not a test: run it by hand, see pipelines/vulkan/README.md).
+add_executable(vk_costbench vk_costbench.cpp)
+target_include_directories(vk_costbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vk_costbench PRIVATE sb_vulkan)

@@ -459,3 +459,37 @@ TEST_F(Vk, ValidationMessengerCounts) {
                                VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT);
     EXPECT_EQ(sb::vk::validation_messages(*ctx), 2);
 }
+
+// Near-opposite vertex normals: the Phong rule's exact fallback is compiled in (the
+// EXACT_FALLBACK specialization), pixels agree where the soft path does not skip them,
+// and every pixel stays finite and in range.
+TEST_F(Vk, NearOppositeNormals) {
+    sbt::OwnedScene s;
+    // Screen pixels, y down, CCW on screen; n0 and n1 opposite: the lerp vanishes at the
+    // midpoint of edge 0-1 (x = 32 exactly, a pixel-centre column is at 31.5 / 32.5).
+    s.add_mesh({8, 8, 0.5, 32, 56, 0.5, 56, 8, 0.5}, {1, 0, 0, -1, 0, 0, 0, 0, 1}, {0, 1, 2});
+    s.positions[0] = {8, 8, 0.5, 56, 8, 0.5, 32, 56, 0.5}; // V0, V1 opposite, along the top
+    s.indices[0] = {0, 2, 1};
+    s.refresh();
+    s.desc.camera.kind = SB_CAMERA_SCREEN;
+    sb_mat_identity(s.desc.camera.view);
+    sb_mat_identity(s.desc.camera.proj);
+    double l[3] = {0.3, 0.2, 1.0};
+    sbt::normalize3(l);
+    std::memcpy(s.desc.light_eye, l, sizeof l);
+    double hv[3] = {l[0], l[1], l[2] + 1};
+    sbt::normalize3(hv);
+    std::memcpy(s.desc.half_eye, hv, sizeof hv);
+    s.desc.material = {0.1, 0.8, 0.3, 16};
+    s.desc.cull = SB_CULL_NONE;
+    for (sb_interp interp : kInterps) {
+        Frame f = render_both(s.desc, interp, 64, 64);
+        sbt::Compare c = sbt::compare(f.n, f.vk.shade.data(), f.vk.covered.data(),
+                                      f.soft_shade.data(), f.soft_cov.data(), f.soft_skip.data());
+        std::printf("  near-opposite %s: %s\n", sb_interp_name(interp), c.str().c_str());
+        EXPECT_GT(c.both_px, 500u);
+        EXPECT_TRUE(c.coverage_ok()) << c.str();
+        EXPECT_TRUE(c.shade_ok()) << c.str();
+        expect_in_range(s.desc, f.vk);
+    }
+}
