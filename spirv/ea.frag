@@ -26,30 +26,27 @@ float param(float v, float a, float b) {
     return d != 0.0 ? clamp((v - a) / d, 0.0, 1.0) : 0.0;
 }
 
+// Written with selects rather than branches: lavapipe runs both sides of a branch under a
+// mask, so a branchy version pays for two short-edge slerps and two span slerps.
 vec3 ea_normal(vec2 p) {
     // The long edge V0 -> V2.
     float tl = param(p.y, g_y.x, g_y.z);
     float xl = mix(g_x.x, g_x.z, tl);
     vec3 nl = slerp_theta(g_n0, g_n2, tl, g_theta.z, g_inv_sin.z);
     // The short edge: V0 -> V1 above y1, V1 -> V2 from y1 on.
-    float xs;
-    vec3 ns;
-    if (p.y < g_y.y) {
-        float t = param(p.y, g_y.x, g_y.y);
-        xs = mix(g_x.x, g_x.y, t);
-        ns = slerp_theta(g_n0, g_n1, t, g_theta.x, g_inv_sin.x);
-    } else {
-        float t = param(p.y, g_y.y, g_y.z);
-        xs = mix(g_x.y, g_x.z, t);
-        ns = slerp_theta(g_n1, g_n2, t, g_theta.y, g_inv_sin.y);
-    }
+    bool upper = p.y < g_y.y;
+    float ya = upper ? g_y.x : g_y.y, yb = upper ? g_y.y : g_y.z;
+    float xa = upper ? g_x.x : g_x.y, xb = upper ? g_x.y : g_x.z;
+    vec3 na = upper ? g_n0 : g_n1, nb = upper ? g_n1 : g_n2;
+    float t = param(p.y, ya, yb);
+    float xs = mix(xa, xb, t);
+    vec3 ns = slerp_theta(na, nb, t, upper ? g_theta.x : g_theta.y,
+                          upper ? g_inv_sin.x : g_inv_sin.y);
     // Left and right by x, then the span slerp.
-    if (xs < xl) {
-        float s = param(p.x, xs, xl);
-        return slerp(ns, nl, s);
-    }
-    float s = param(p.x, xl, xs);
-    return slerp(nl, ns, s);
+    bool short_left = xs < xl;
+    vec3 n_left = short_left ? ns : nl, n_right = short_left ? nl : ns;
+    float s = param(p.x, short_left ? xs : xl, short_left ? xl : xs);
+    return slerp(n_left, n_right, s);
 }
 
 void main() {
