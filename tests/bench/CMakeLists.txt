@@ -1,0 +1,32 @@
+# Tests of `shadebench sweep` (issue 5). The quick sweep (bench/sweeps/quick.toml) runs
+# twice as ctest fixtures: once straight through (quick-a), once killed with SIGKILL,
+# given a torn line, resumed, stopped with SIGINT and resumed again (quick-b). The gtest
+# cases then read both runs' tables, so the sweep itself runs only twice per ctest.
+set(SB_QUICK_CONFIG ${CMAKE_SOURCE_DIR}/bench/sweeps/quick.toml)
+set(SB_QUICK_A ${CMAKE_CURRENT_BINARY_DIR}/quick-a)
+set(SB_QUICK_B ${CMAKE_CURRENT_BINARY_DIR}/quick-b)
+
+add_test(NAME bench.quick_sweep
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_quick.sh $<TARGET_FILE:shadebench> ${SB_QUICK_CONFIG} ${SB_QUICK_A})
+set_tests_properties(bench.quick_sweep PROPERTIES FIXTURES_SETUP bench_quick TIMEOUT 300)
+add_test(NAME bench.kill_resume
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh $<TARGET_FILE:shadebench> ${SB_QUICK_CONFIG} ${SB_QUICK_B})
+set_tests_properties(bench.kill_resume PROPERTIES FIXTURES_SETUP bench_quick TIMEOUT 400)
+
+# Unit tests: CSV, config errors, resume refusal, threads groups (small configs of their own).
+add_executable(sb_bench_unit_tests test_sweep_units.cpp)
+target_link_libraries(sb_bench_unit_tests PRIVATE sb_bench GTest::gtest_main)
+target_compile_definitions(sb_bench_unit_tests PRIVATE
+  SB_SHADEBENCH="$<TARGET_FILE:shadebench>" SB_SCENES_DIR="${SB_SCENES_DIR}"
+  SB_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/unit")
+add_dependencies(sb_bench_unit_tests shadebench)
+gtest_discover_tests(sb_bench_unit_tests DISCOVERY_TIMEOUT 60)
+
+# Checks on the quick sweep's output.
+add_executable(sb_bench_sweep_tests test_quick_sweep.cpp)
+target_link_libraries(sb_bench_sweep_tests PRIVATE sb_bench GTest::gtest_main)
+target_compile_definitions(sb_bench_sweep_tests PRIVATE
+  SB_QUICK_CONFIG="${SB_QUICK_CONFIG}" SB_QUICK_A="${SB_QUICK_A}" SB_QUICK_B="${SB_QUICK_B}")
+add_dependencies(sb_bench_sweep_tests shadebench)
+gtest_discover_tests(sb_bench_sweep_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES FIXTURES_REQUIRED bench_quick)
