@@ -9,9 +9,9 @@ target_compile_definitions(vk_tests PRIVATE
 set(sb_vk_env VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
 add_test(NAME vulkan.lavapipe COMMAND vk_tests)
 add_test(NAME vulkan.lavapipe.validation COMMAND vk_tests)
-set_tests_properties(vulkan.lavapipe PROPERTIES ENVIRONMENT "${sb_vk_env}" TIMEOUT 900)
+set_tests_properties(vulkan.lavapipe PROPERTIES ENVIRONMENT "${sb_vk_env}" TIMEOUT 900 LABELS vulkan)
 set_tests_properties(vulkan.lavapipe.validation PROPERTIES
-  ENVIRONMENT "${sb_vk_env};SB_VK_VALIDATION=1" TIMEOUT 1800)
+  ENVIRONMENT "${sb_vk_env};SB_VK_VALIDATION=1" TIMEOUT 1800 LABELS vulkan)
 
 # The cost budget of issue 3 (not a test: run it by hand, see pipelines/vulkan/README.md).
 add_executable(vk_costbench vk_costbench.cpp)
