@@ -1,0 +1,128 @@
+// The stability table (issue 6): the shipped float32 EA span recurrence holds 1e-4 on the
+// whole grid; the plain two-term recurrence in float32 does not; `shadebench stability`.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "stability_table.hpp"
+#include "../soft/test_support.hpp"
+
+namespace {
+
+TEST(Stability, ShippedFloat32Within1e4OnTheWholeGrid) {
+    double worst = 0;
+    for (int span : sb::stability_spans())
+        for (double angle : sb::stability_angles()) {
+            sb::StabilityRow r = sb::stability_cell("shipped", "float32", span, angle);
+            EXPECT_LE(r.max_err, 1e-4) << span << " px, " << angle << " rad";
+            EXPECT_LE(r.max_normal_err, 1e-4) << span << " px, " << angle << " rad";
+            worst = std::max(worst, std::max(r.max_err, r.max_normal_err));
+        }
+    RecordProperty("worst", std::to_string(worst));
+}
+
+TEST(Stability, ShippedFloat64IsNearExact) {
+    for (int span : sb::stability_spans())
+        for (double angle : sb::stability_angles())
+            EXPECT_LE(sb::stability_cell("shipped", "float64", span, angle).max_normal_err, 1e-9)
+                << span << " px, " << angle << " rad";
+}
+
+TEST(Stability, TwoTermFloat32FailsOnLongWideSpans) {
+    // SPEC §3: "A plain two-term recurrence in float32 does not [hold]".
+    sb::StabilityRow r = sb::stability_cell("two-term", "float32", 16384, 179.0 * M_PI / 180.0);
+    EXPECT_GT(r.max_err, 1e-4);
+    EXPECT_GT(r.max_normal_err, 1e-4);
+    // ... while short spans are fine, so the table shows where it breaks.
+    EXPECT_LE(sb::stability_cell("two-term", "float32", 16, 1.0).max_err, 1e-4);
+    // The same algorithm in double holds: the failure is float32 drift, not the method.
+    EXPECT_LE(sb::stability_cell("two-term", "float64", 16384, 179.0 * M_PI / 180.0).max_err, 1e-6);
+}
+
+TEST(Stability, TinyAnglesAreFinite) {
+    for (double angle : {0.0, 1e-12, 1e-9, 1e-8}) {
+        sb::StabilityRow r = sb::stability_cell("shipped", "float32", 16384, angle);
+        EXPECT_TRUE(std::isfinite(r.max_err));
+        EXPECT_LE(r.max_err, 1e-6) << angle;
+    }
+}
+
+// The span kernel is linear in the span length: 16x the pixels cost well under 64x the
+// time (a quadratic loop would cost 256x). Minimum of several runs against noise.
+TEST(Stability, SpanKernelIsLinear) {
+    sb_scene scene{};
+    scene.material = {0.0, 1.0, 0.0, 32.0};
+    scene.light_eye[2] = scene.half_eye[2] = 1.0;
+    float a[3] = {-0.9999f, 0.0f, 0.0087f}, b[3] = {0.9999f, 0.0f, 0.0087f};
+    auto best = [&](int n) {
+        std::vector<float> shade(n), normals(3 * n), depth(n);
+        double t = 1e9;
+        for (int rep = 0; rep < 7; ++rep) {
+            auto t0 = std::chrono::steady_clock::now();
+            for (int k = 0; k < 16384 / n * 4; ++k)
+                sb_soft_ea_span(&scene, a, b, 0.0, n, 0, n, shade.data(), normals.data(), depth.data());
+            t = std::min(t, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        }
+        return t / (16384 / n * 4);
+    };
+    double t1 = best(1024), t16 = best(16384);
+    RecordProperty("ratio", std::to_string(t16 / t1));
+    EXPECT_LT(t16 / t1, 64.0) << t1 << " s vs " << t16 << " s";
+    EXPECT_LT(t16, 0.05);
+}
+
+std::string read_all(const std::string &path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+TEST(StabilityCli, WritesTheTable) {
+    std::string dir = sbt::write_temp("stab-marker", "");
+    dir = dir.substr(0, dir.find_last_of('/')) + "/stab";
+    std::string err;
+    auto t0 = std::chrono::steady_clock::now();
+    ASSERT_EQ(sbt::run(std::string(SB_SHADEBENCH) + " stability --out " + dir, &err), 0) << err;
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+    std::istringstream csv(read_all(dir + "/stability.csv"));
+    std::string header, line;
+    std::getline(csv, header);
+    EXPECT_EQ(header.rfind("schema_version,method,precision,span_px,angle_rad,", 0), 0u) << header;
+    for (const char *col : {"max_err", "rms_err", "max_normal_err", "rms_normal_err"})
+        EXPECT_NE(header.find(col), std::string::npos) << col;
+    int rows = 0, shipped32 = 0, two_term_fail = 0;
+    while (std::getline(csv, line)) {
+        ++rows;
+        std::vector<std::string> f;
+        std::stringstream ls(line);
+        for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+        ASSERT_GE(f.size(), 11u) << line;
+        double max_err = std::stod(f[7]), max_n = std::stod(f[9]);
+        if (f[1] == "shipped" && f[2] == "float32") {
+            ++shipped32;
+            EXPECT_LE(max_err, 1e-4) << line;
+            EXPECT_LE(max_n, 1e-4) << line;
+        }
+        if (f[1] == "two-term" && f[2] == "float32" && max_err > 1e-4) ++two_term_fail;
+    }
+    EXPECT_EQ(rows, 4 * 6 * 9);
+    EXPECT_EQ(shipped32, 6 * 9);
+    EXPECT_GT(two_term_fail, 0);
+}
+
+TEST(StabilityCli, UsageAndExitCodes) {
+    std::string sb = SB_SHADEBENCH, err;
+    EXPECT_EQ(sbt::run(sb + " stability --help"), 0);
+    EXPECT_EQ(sbt::run(sb + " stability", &err), 2);
+    EXPECT_NE(err.find("--out"), std::string::npos) << err;
+    EXPECT_EQ(sbt::run(sb + " stability --out /tmp --bogus"), 2);
+    std::string file = sbt::write_temp("not-a-dir", "x");
+    EXPECT_EQ(sbt::run(sb + " stability --out " + file), 2);
+    EXPECT_EQ(sbt::run(sb + " stability --out /proc/nope/stab"), 1);
+}
+
+} // namespace
