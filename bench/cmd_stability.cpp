@@ -18,7 +18,8 @@ const char kHelp[] =
     "(the plain Chebyshev recurrence n[k+1] = 2 cos(w) n[k] - n[k-1], no restarts).\n"
     "Columns: schema_version, method, precision, span_px, angle_rad, angle_deg,\n"
     "restart_px, max_err, rms_err (on the shade, kd = 1), max_normal_err, rms_normal_err\n"
-    "(Euclidean error of the interpolated normal), error_measure.\n"
+    "(Euclidean error of the interpolated normal), error_measure, simd (the span kernel's\n"
+    "SIMD level for shipped float32; SB_SIMD=scalar forces the portable kernel).\n"
     "Exit codes: 0 success, 1 run failure, 2 bad usage.\n";
 }
 

@@ -206,13 +206,14 @@ void write_stability_csv(const std::string &path, const std::vector<StabilityRow
     std::ofstream out(path);
     if (!out) throw std::runtime_error(path + ": cannot open for writing");
     out << "schema_version,method,precision,span_px,angle_rad,angle_deg,restart_px,"
-           "max_err,rms_err,max_normal_err,rms_normal_err,error_measure\n";
+           "max_err,rms_err,max_normal_err,rms_normal_err,error_measure,simd\n";
     char buf[512];
     for (const StabilityRow &r : rows) {
-        std::snprintf(buf, sizeof buf, "%d,%s,%s,%d,%.17g,%.10g,%d,%.6e,%.6e,%.6e,%.6e,%s\n",
+        std::snprintf(buf, sizeof buf, "%d,%s,%s,%d,%.17g,%.10g,%d,%.6e,%.6e,%.6e,%.6e,%s,%s\n",
                       kStabilitySchema, r.method.c_str(), r.precision.c_str(), r.span_px, r.angle_rad,
                       r.angle_rad * 180.0 / kPi, r.restart_px, r.max_err, r.rms_err, r.max_normal_err,
-                      r.rms_normal_err, "shade_kd1;normal_l2");
+                      r.rms_normal_err, "shade_kd1;normal_l2",
+                      r.method == "shipped" && r.precision == "float32" ? sb_soft_simd_level() : "-");
         out << buf;
     }
     out.flush();

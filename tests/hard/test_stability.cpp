@@ -81,12 +81,15 @@ std::string read_all(const std::string &path) {
     return s.str();
 }
 
-TEST(StabilityCli, WritesTheTable) {
+// Both span kernels (the SIMD one the CPU selects, and the portable one).
+class StabilityCli : public ::testing::TestWithParam<const char *> {};
+
+TEST_P(StabilityCli, WritesTheTable) {
     std::string dir = sbt::write_temp("stab-marker", "");
     dir = dir.substr(0, dir.find_last_of('/')) + "/stab";
     std::string err;
     auto t0 = std::chrono::steady_clock::now();
-    ASSERT_EQ(sbt::run(std::string(SB_SHADEBENCH) + " stability --out " + dir, &err), 0) << err;
+    ASSERT_EQ(sbt::run(std::string(GetParam()) + SB_SHADEBENCH + " stability --out " + dir, &err), 0) << err;
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
     std::istringstream csv(read_all(dir + "/stability.csv"));
     std::string header, line;
@@ -114,7 +117,9 @@ TEST(StabilityCli, WritesTheTable) {
     EXPECT_GT(two_term_fail, 0);
 }
 
-TEST(StabilityCli, UsageAndExitCodes) {
+INSTANTIATE_TEST_SUITE_P(Kernels, StabilityCli, ::testing::Values("", "SB_SIMD=scalar "));
+
+TEST(StabilityUsage, ExitCodes) {
     std::string sb = SB_SHADEBENCH, err;
     EXPECT_EQ(sbt::run(sb + " stability --help"), 0);
     EXPECT_EQ(sbt::run(sb + " stability", &err), 2);
