@@ -124,6 +124,18 @@ class Parser {
     std::string file_;
 };
 
+// Scales v to unit length, safely for any finite magnitude (1e200 or 1e-300: divide by the
+// largest component first, so the squared length neither overflows nor underflows).
+// Returns false for the zero vector.
+bool normalize(std::array<double, 3> &v) {
+    double m = std::fmax(std::fabs(v[0]), std::fmax(std::fabs(v[1]), std::fabs(v[2])));
+    if (!(m > 0.0)) return false;
+    for (double &x : v) x /= m;
+    double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (double &x : v) x /= l;
+    return true;
+}
+
 std::string folder_of(const std::string &path) {
     size_t slash = path.find_last_of('/');
     return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
@@ -211,12 +223,10 @@ void parse_inline(const Parser &P, const toml::table &t, const Path &where, Mesh
     for (size_t i = 0; i < va.size(); ++i) {
         auto p = P.vec<3>(va[i], where + ".vertices[" + std::to_string(i) + "]");
         auto n = P.vec<3>(na[i], where + ".normals[" + std::to_string(i) + "]");
-        double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        if (!(l > 1e-12) || !std::isfinite(l))
-            P.fail(where + ".normals[" + std::to_string(i) + "]", "zero-length normal");
+        if (!normalize(n)) P.fail(where + ".normals[" + std::to_string(i) + "]", "zero-length normal");
         for (int k = 0; k < 3; ++k) {
             md.positions.push_back(p[k]);
-            md.normals.push_back(n[k] / l); // normalized on load (SPEC §4)
+            md.normals.push_back(n[k]); // normalized on load (SPEC §4)
         }
     }
     for (size_t i = 0; i < ta.size(); ++i) {
@@ -356,16 +366,16 @@ Scene load_scene(const std::string &path, const SceneOptions &opt) {
     auto dir = P.opt_vec<3>(*light, "light", "direction");
     if (!dir) P.fail("light", "missing key 'direction'");
     s.light_world = *dir;
-    double le[3];
+    std::array<double, 3> ld = *dir, le;
+    if (!normalize(ld)) P.fail("light.direction", "zero-length direction");
     const double *v = s.desc.camera.view;
-    for (int r = 0; r < 3; ++r) le[r] = v[r] * (*dir)[0] + v[4 + r] * (*dir)[1] + v[8 + r] * (*dir)[2];
-    double ll = std::sqrt(le[0] * le[0] + le[1] * le[1] + le[2] * le[2]);
-    if (!(ll > 1e-12)) P.fail("light.direction", "zero-length direction");
-    double h[3] = {le[0] / ll, le[1] / ll, le[2] / ll + 1.0};
+    for (int r = 0; r < 3; ++r) le[r] = v[r] * ld[0] + v[4 + r] * ld[1] + v[8 + r] * ld[2];
+    normalize(le);
+    double h[3] = {le[0], le[1], le[2] + 1.0};
     double hl = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
     if (!(hl > 1e-9)) P.fail("light.direction", "the light points away from the viewer (L = -V): H is undefined");
     for (int i = 0; i < 3; ++i) {
-        s.desc.light_eye[i] = le[i] / ll;
+        s.desc.light_eye[i] = le[i];
         s.desc.half_eye[i] = h[i] / hl;
     }
 
