@@ -471,7 +471,7 @@ def fig_stability(df: pd.DataFrame, out: Path, rep: Report) -> str:
     for ax in (ax_s, ax_a):
         ax.axhline(SPEC_BOUND, color="red", linestyle=":", label="SPEC §3 bound 1e-4")
         ax.set_yscale("log")
-        ax.set_ylabel("max |error| of the interpolated normal (unitless, log)")
+        ax.set_ylabel("max |shade error| vs exact slerp (shade units, log)")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
     ax_s.set_xscale("log")
