@@ -4,8 +4,14 @@ add_library(sb_soft STATIC
   lighting.c
   slerp.c
   raster.c
+  span_avx2.c
+  span_scalar.c
   soft.c
   interp_names.c)
 target_include_directories(sb_soft PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/pipelines)
 target_link_libraries(sb_soft PUBLIC m Threads::Threads)
 set_target_properties(sb_soft PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Only the AVX2 kernels may use AVX2; everything else runs on any x86-64 (runtime
+# dispatch in soft.c). No -ffast-math: NaN and Inf must stay visible (tests/hard).
+set_source_files_properties(span_avx2.c PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-O3")
+set_source_files_properties(span_scalar.c PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize;-O3")

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "soft_internal.h"
+#include "span.h"
 
 /* ---------------------------------------------------------------- coverage */
 
@@ -71,7 +72,6 @@ static inline void edge_x_step(edge_x *e) {
  * evaluation every SB_EA_EDGE_ANCHOR rows, counted from the edge's top row, so the
  * drift stays bounded on any edge length. */
 #define SB_EA_EDGE_ANCHOR 64
-#define SB_EA_SPAN_ANCHOR 64
 
 typedef struct ea_edge {
     const double *na, *nb;
@@ -168,45 +168,47 @@ static inline double lerp3(const tri_setup *t, double a0, double a1, double a2, 
     return a0 + b1 * (a1 - a0) + b2 * (a2 - a0);
 }
 
+static inline void span_out(const tri_setup *t, int j, int i0, int i1, row_out *o,
+                            sb_span_out *so) {
+    const sb_wvert *a = t->v[0], *b = t->v[1], *c = t->v[2];
+    so->depth = o->depth;
+    so->shade = o->shade;
+    so->normals = o->normals;
+    so->skip = o->skip;
+    so->i0 = i0;
+    so->i1 = i1;
+    so->z0 = (float)lerp3(t, a->z, b->z, c->z, i0 + 0.5, j + 0.5);
+    so->dz = (float)(t->b1x * (b->z - a->z) + t->b2x * (c->z - a->z));
+    so->bits = t->flags;
+}
+
+static void row_bare(const sb_raster_job *job, const tri_setup *t, int j, int i0, int i1,
+                     row_out *o) {
+    sb_span_out so;
+    span_out(t, j, i0, i1, o, &so);
+    job->kernels->bare(&so);
+}
+
 static void row_gouraud(const sb_raster_job *job, const tri_setup *t, int j, int i0, int i1,
                         row_out *o) {
     const sb_wvert *a = t->v[0], *b = t->v[1], *c = t->v[2];
+    sb_span_out so;
+    span_out(t, j, i0, i1, o, &so);
+    sb_gouraud_span g;
+    float n0[3], dn[3];
     double yc = j + 0.5, xs = i0 + 0.5;
-    float z0 = (float)lerp3(t, a->z, b->z, c->z, xs, yc);
-    float dz = (float)(t->b1x * (b->z - a->z) + t->b2x * (c->z - a->z));
-    float s0 = (float)lerp3(t, a->shade, b->shade, c->shade, xs, yc);
-    float ds = (float)(t->b1x * (b->shade - a->shade) + t->b2x * (c->shade - a->shade));
-    int n = i1 - i0;
-    float *depth = o->depth + i0, *shade = o->shade + i0;
-    if (!(job->flags & (SB_SOFT_SKIP | SB_SOFT_NORMALS))) {
-        for (int k = 0; k < n; ++k) {
-            float z = z0 + (float)k * dz;
-            if (z < depth[k]) {
-                depth[k] = z;
-                shade[k] = s0 + (float)k * ds;
-            }
+    g.s0 = (float)lerp3(t, a->shade, b->shade, c->shade, xs, yc);
+    g.ds = (float)(t->b1x * (b->shade - a->shade) + t->b2x * (c->shade - a->shade));
+    g.n0 = g.dn = NULL;
+    if (o->normals) {
+        for (int q = 0; q < 3; ++q) {
+            n0[q] = (float)lerp3(t, a->nd[q], b->nd[q], c->nd[q], xs, yc);
+            dn[q] = (float)(t->b1x * (b->nd[q] - a->nd[q]) + t->b2x * (c->nd[q] - a->nd[q]));
         }
-        return;
+        g.n0 = n0;
+        g.dn = dn;
     }
-    for (int k = 0; k < n; ++k) {
-        float z = z0 + (float)k * dz;
-        if (z < depth[k]) {
-            if (o->skip) store_skip(o->skip + i0 + k, z, depth[k], t->flags);
-            depth[k] = z;
-            shade[k] = s0 + (float)k * ds;
-            if (o->normals) {
-                double x = xs + k, nn[3], l = 0.0;
-                for (int q = 0; q < 3; ++q) {
-                    nn[q] = lerp3(t, a->nd[q], b->nd[q], c->nd[q], x, yc);
-                    l += nn[q] * nn[q];
-                }
-                l = l > 0.0 ? 1.0 / sqrt(l) : 0.0;
-                for (int q = 0; q < 3; ++q) o->normals[3 * (i0 + k) + q] = (float)(nn[q] * l);
-            }
-        } else if (o->skip) {
-            mark_lost(o->skip + i0 + k, z, depth[k]);
-        }
-    }
+    job->kernels->gouraud(&so, &g);
 }
 
 /* Phong's project rule where the interpolated normal is shorter than 1e-6: the normal
@@ -218,56 +220,64 @@ static const double *phong_nearest(const tri_setup *t, double x, double y) {
     return b1 >= b2 ? t->v[1]->nd : t->v[2]->nd;
 }
 
+typedef struct phong_row {
+    const tri_setup *t;
+    double yc;
+} phong_row;
+
+static void phong_nearest_cb(const void *ctx, int i, float n[3]) {
+    const phong_row *r = ctx;
+    const double *nd = phong_nearest(r->t, i + 0.5, r->yc);
+    for (int q = 0; q < 3; ++q) n[q] = (float)nd[q];
+}
+
+/* The row's linear normal n(k) = n0 + k dn in double, reduced to what the kernel steps:
+ * N.L and N.H of n (linear in k) and |n|^2 centred at its minimum (sb_phong_span). */
 static void row_phong(const sb_raster_job *job, const tri_setup *t, int j, int i0, int i1,
                       row_out *o) {
     const sb_wvert *a = t->v[0], *b = t->v[1], *c = t->v[2];
-    const sb_light_f *lt = &job->light;
-    double yc = j + 0.5, xs = i0 + 0.5;
-    float z0 = (float)lerp3(t, a->z, b->z, c->z, xs, yc);
-    float dz = (float)(t->b1x * (b->z - a->z) + t->b2x * (c->z - a->z));
-    float n0[3], dn[3];
+    const sb_scene *sc = job->scene;
+    sb_span_out so;
+    span_out(t, j, i0, i1, o, &so);
+    double yc = j + 0.5, xs = i0 + 0.5, n0[3], dn[3];
     for (int q = 0; q < 3; ++q) {
-        n0[q] = (float)lerp3(t, a->n[q], b->n[q], c->n[q], xs, yc);
-        dn[q] = (float)(t->b1x * (b->n[q] - a->n[q]) + t->b2x * (c->n[q] - a->n[q]));
+        n0[q] = lerp3(t, a->nd[q], b->nd[q], c->nd[q], xs, yc);
+        dn[q] = t->b1x * (b->nd[q] - a->nd[q]) + t->b2x * (c->nd[q] - a->nd[q]);
     }
-    int n = i1 - i0;
-    float *depth = o->depth + i0, *shade = o->shade + i0;
-    for (int k = 0; k < n; ++k) {
-        float z = z0 + (float)k * dz;
-        if (!(z < depth[k])) {
-            if (o->skip) mark_lost(o->skip + i0 + k, z, depth[k]);
-            continue;
-        }
-        float fk = (float)k;
-        float nx = n0[0] + fk * dn[0], ny = n0[1] + fk * dn[1], nz = n0[2] + fk * dn[2];
-        float len2 = nx * nx + ny * ny + nz * nz;
-        uint8_t bits = t->flags;
-        if (len2 < 1e-6f) {
-            bits |= SB_SKIP_NEAR_OPPOSITE;
-            if (len2 < 1e-12f) {
-                const double *nd = phong_nearest(t, xs + k, yc);
-                nx = (float)nd[0];
-                ny = (float)nd[1];
-                nz = (float)nd[2];
-                len2 = 1.0f;
-            }
-        }
-        float inv = 1.0f / sqrtf(len2);
-        nx *= inv;
-        ny *= inv;
-        nz *= inv;
-        float nl = nx * lt->l[0] + ny * lt->l[1] + nz * lt->l[2];
-        float nh = nx * lt->h[0] + ny * lt->h[1] + nz * lt->h[2];
-        if (o->skip) store_skip(o->skip + i0 + k, z, depth[k], bits);
-        depth[k] = z;
-        shade[k] = sb_shade_terms(lt, nl, nh);
-        if (o->normals) {
-            float *dst = o->normals + 3 * (size_t)(i0 + k);
-            dst[0] = nx;
-            dst[1] = ny;
-            dst[2] = nz;
-        }
+    sb_phong_span ps;
+    double nl0 = 0, dnl = 0, nh0 = 0, dnh = 0, cc = 0, nd = 0;
+    for (int q = 0; q < 3; ++q) {
+        nl0 += n0[q] * sc->light_eye[q];
+        dnl += dn[q] * sc->light_eye[q];
+        nh0 += n0[q] * sc->half_eye[q];
+        dnh += dn[q] * sc->half_eye[q];
+        cc += dn[q] * dn[q];
+        nd += n0[q] * dn[q];
     }
+    double ks = cc > 0.0 ? -nd / cc : 0.0;
+    if (ks > 1e15) ks = 1e15;
+    if (ks < -1e15) ks = -1e15;
+    double K = nearbyint(ks), m = 0.0;
+    for (int q = 0; q < 3; ++q) {
+        double v = n0[q] + ks * dn[q];
+        m += v * v;
+    }
+    ps.nl0 = (float)nl0;
+    ps.dnl = (float)dnl;
+    ps.nh0 = (float)nh0;
+    ps.dnh = (float)dnh;
+    ps.m = (float)m;
+    ps.c = (float)cc;
+    ps.K = (float)K;
+    ps.f = (float)(ks - (double)ps.K);
+    for (int q = 0; q < 3; ++q) {
+        ps.n0[q] = (float)n0[q];
+        ps.dn[q] = (float)dn[q];
+    }
+    phong_row pr = {t, yc};
+    ps.nearest = phong_nearest_cb;
+    ps.nearest_ctx = &pr;
+    job->kernels->phong(&job->light, &so, &ps);
 }
 
 static void row_phong_f64(const sb_raster_job *job, const tri_setup *t, int j, int i0, int i1,
@@ -338,135 +348,23 @@ static void ea_row_setup(const tri_setup *t, ea_tri *et, int j, ea_row *r) {
     r->skip_edges = et->lng.sl.skip || se->sl.skip;
 }
 
-/* The span: shade(slerp(Nl, Nr, s)), s = (xc - xl)/(xr - xl). N.L and N.H are
- * sinusoids in the pixel index with the step w = theta/(xr - xl), so they follow the
- * same Reinsch recurrence as the edges, restarted every SB_EA_SPAN_ANCHOR pixels. */
-typedef struct ea_span {
-    sb_slerp_d sl;
-    double a[3], b[3], dl[2], dr[2]; /* endpoint normals; their N.L and N.H */
-    double xl, inv_w;
-    float k;
-} ea_span;
-
-static void ea_span_init(ea_span *sp, const ea_row *r, const sb_light_f *lt) {
-    for (int q = 0; q < 3; ++q) {
-        sp->a[q] = r->nl[q];
-        sp->b[q] = r->nr[q];
-    }
-    sb_slerp_prepare(sp->a, sp->b, &sp->sl);
-    sp->xl = r->xl;
-    sp->inv_w = 1.0 / (r->xr - r->xl);
-    const float *v[2] = {lt->l, lt->h};
-    for (int p = 0; p < 2; ++p) {
-        sp->dl[p] = sp->a[0] * v[p][0] + sp->a[1] * v[p][1] + sp->a[2] * v[p][2];
-        sp->dr[p] = sp->b[0] * v[p][0] + sp->b[1] * v[p][1] + sp->b[2] * v[p][2];
-    }
-    double w = sp->sl.mode == SB_SLERP_SIN ? sp->sl.theta * sp->inv_w : 0.0;
-    double s = sin(0.5 * w);
-    sp->k = (float)(4.0 * s * s);
-}
-
-/* Recurrence state (value and difference) of N.L and N.H at pixel i. */
-static void ea_span_anchor(const ea_span *sp, int i, float d[2], float e[2]) {
-    double s0 = (i + 0.5 - sp->xl) * sp->inv_w, s1 = s0 + sp->inv_w, a0, b0, a1, b1;
-    sb_slerp_weights(&sp->sl, s0, &a0, &b0);
-    sb_slerp_weights(&sp->sl, s1, &a1, &b1);
-    for (int p = 0; p < 2; ++p) {
-        double f0 = a0 * sp->dl[p] + b0 * sp->dr[p], f1 = a1 * sp->dl[p] + b1 * sp->dr[p];
-        d[p] = (float)f0;
-        e[p] = (float)(f1 - f0);
-    }
-}
-
-static void ea_span_normal_anchor(const ea_span *sp, int i, float n[3], float e[3]) {
-    double s0 = (i + 0.5 - sp->xl) * sp->inv_w, s1 = s0 + sp->inv_w, a0, b0, a1, b1;
-    sb_slerp_weights(&sp->sl, s0, &a0, &b0);
-    sb_slerp_weights(&sp->sl, s1, &a1, &b1);
-    for (int q = 0; q < 3; ++q) {
-        double f0 = a0 * sp->a[q] + b0 * sp->b[q], f1 = a1 * sp->a[q] + b1 * sp->b[q];
-        n[q] = (float)f0;
-        e[q] = (float)(f1 - f0);
-    }
-}
-
-/* Shades the pixels [i0, i1) of one EA span whose depths are z0 + (i - i0) dz. */
-static void ea_span_shade(const sb_light_f *lt, const ea_row *r, uint8_t bits, int i0, int i1,
-                          float z0, float dz, row_out *o) {
-    ea_span sp;
-    ea_span_init(&sp, r, lt);
-    if (sp.sl.skip) bits |= SB_SKIP_NEAR_OPPOSITE;
-    float *depth = o->depth, *shade = o->shade;
-    if (sp.sl.mode == SB_SLERP_NEAREST) {
-        /* Project rule beyond pi - 1e-3: the nearest endpoint. */
-        float shl = sb_shade_terms(lt, (float)sp.dl[0], (float)sp.dl[1]);
-        float shr = sb_shade_terms(lt, (float)sp.dr[0], (float)sp.dr[1]);
-        for (int i = i0; i < i1; ++i) {
-            float z = z0 + (float)(i - i0) * dz;
-            if (!(z < depth[i])) {
-                if (o->skip) mark_lost(o->skip + i, z, depth[i]);
-                continue;
-            }
-            int left = (i + 0.5 - sp.xl) * sp.inv_w < 0.5;
-            if (o->skip) store_skip(o->skip + i, z, depth[i], bits);
-            depth[i] = z;
-            shade[i] = left ? shl : shr;
-            if (o->normals)
-                memcpy(o->normals + 3 * (size_t)i, left ? r->nl : r->nr, 3 * sizeof(float));
-        }
-        return;
-    }
-    float d[2] = {0, 0}, e[2] = {0, 0}, kk = sp.k, nn[3] = {0, 0, 0}, ne[3] = {0, 0, 0};
-    for (int i = i0; i < i1; ++i) {
-        if ((i - i0) % SB_EA_SPAN_ANCHOR == 0) {
-            ea_span_anchor(&sp, i, d, e);
-            if (o->normals) ea_span_normal_anchor(&sp, i, nn, ne);
-        }
-        float z = z0 + (float)(i - i0) * dz;
-        if (z < depth[i]) {
-            if (o->skip) store_skip(o->skip + i, z, depth[i], bits);
-            depth[i] = z;
-            shade[i] = sb_shade_terms(lt, d[0], d[1]);
-            if (o->normals) memcpy(o->normals + 3 * (size_t)i, nn, sizeof nn);
-        } else if (o->skip) {
-            mark_lost(o->skip + i, z, depth[i]);
-        }
-        for (int p = 0; p < 2; ++p) {
-            d[p] += e[p];
-            e[p] -= kk * d[p];
-        }
-        if (o->normals)
-            for (int q = 0; q < 3; ++q) {
-                nn[q] += ne[q];
-                ne[q] -= kk * nn[q];
-            }
-    }
-}
-
 static void row_ea(const sb_raster_job *job, const tri_setup *t, ea_tri *et, int j, int i0,
                    int i1, row_out *o) {
-    const sb_wvert *a = t->v[0], *b = t->v[1], *c = t->v[2];
-    double yc = j + 0.5, xs = i0 + 0.5;
-    float z0 = (float)lerp3(t, a->z, b->z, c->z, xs, yc);
-    float dz = (float)(t->b1x * (b->z - a->z) + t->b2x * (c->z - a->z));
+    sb_span_out so;
+    span_out(t, j, i0, i1, o, &so);
     ea_row r;
     ea_row_setup(t, et, j, &r);
-    uint8_t bits = (uint8_t)(t->flags | (r.skip_edges ? SB_SKIP_NEAR_OPPOSITE : 0));
-    ea_span_shade(&job->light, &r, bits, i0, i1, z0, dz, o);
+    if (r.skip_edges) so.bits |= SB_SKIP_NEAR_OPPOSITE;
+    job->kernels->ea(&job->light, r.nl, r.nr, r.xl, r.xr, &so);
 }
 
 void sb_soft_ea_span(const sb_scene *scene, const float nl[3], const float nr[3], double xl,
                      double xr, int i0, int i1, float *shade, float *normals, float *depth) {
     sb_light_f lt;
     sb_light_setup(scene, &lt);
-    ea_row r;
-    r.xl = xl;
-    r.xr = xr;
-    memcpy(r.nl, nl, sizeof r.nl);
-    memcpy(r.nr, nr, sizeof r.nr);
-    r.skip_edges = 0;
     for (int i = i0; i < i1; ++i) depth[i] = 1.0f;
-    row_out o = {shade, depth, normals, NULL};
-    ea_span_shade(&lt, &r, 0, i0, i1, 0.5f, 0.0f, &o);
+    sb_span_out so = {depth, shade, normals, NULL, i0, i1, 0.5f, 0.0f, 0};
+    sb_span_kernels_get()->ea(&lt, nl, nr, xl, xr, &so);
 }
 
 /* ea-direct: seed eq. (4) evaluated per pixel in double, edges and span (SPEC §3). */
@@ -513,7 +411,8 @@ static int thread_owns_row(int j, int index, int count) {
     return (j / SB_ROW_BLOCK) % count == index;
 }
 
-static void raster_triangle(const sb_raster_job *job, const sb_tri *tri, int index, int count) {
+static void raster_triangle(const sb_raster_job *job, const sb_tri *tri, int index, int count,
+                            sb_thread_stats *stats) {
     const sb_soft *ctx = job->ctx;
     const sb_wvert *v[3] = {&ctx->verts[tri->v[0]], &ctx->verts[tri->v[1]],
                             &ctx->verts[tri->v[2]]};
@@ -586,6 +485,12 @@ static void raster_triangle(const sb_raster_job *job, const sb_tri *tri, int ind
                              ctx->skip ? ctx->skip + row : NULL};
                 if (!(job->flags & SB_SOFT_NORMALS)) o.normals = NULL;
                 if (!(job->flags & SB_SOFT_SKIP)) o.skip = NULL;
+                ++stats->spans;
+                stats->span_pixels += (size_t)(i1 - i0);
+                if (job->flags & SB_SOFT_BARE) {
+                    row_bare(job, &t, j, (int)i0, (int)i1, &o);
+                    continue;
+                }
                 switch (job->interp) {
                 case SB_INTERP_GOURAUD: row_gouraud(job, &t, j, (int)i0, (int)i1, &o); break;
                 case SB_INTERP_PHONG: row_phong(job, &t, j, (int)i0, (int)i1, &o); break;
@@ -610,5 +515,8 @@ void sb_raster_rows(const sb_raster_job *job, int index, int count) {
         for (size_t i = 0; i < n; ++i) ctx->depth[first + i] = 1.0f;
         if (job->flags & SB_SOFT_SKIP) memset(ctx->skip + first, 0, n);
     }
-    for (size_t i = 0; i < ctx->tri_count; ++i) raster_triangle(job, &ctx->tris[i], index, count);
+    sb_thread_stats *stats = &ctx->stats[index];
+    stats->spans = stats->span_pixels = 0;
+    for (size_t i = 0; i < ctx->tri_count; ++i)
+        raster_triangle(job, &ctx->tris[i], index, count, stats);
 }

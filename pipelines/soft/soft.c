@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "soft_internal.h"
+#include "span.h"
 #include "stages.h"
 
 /* Clip planes, as bits of a vertex's outcode. The guard band keeps window positions
@@ -138,6 +139,7 @@ void sb_soft_destroy(sb_soft *ctx) {
     free(ctx->outcode);
     free(ctx->clip);
     free(ctx->tris);
+    free(ctx->stats);
     free(ctx);
 }
 
@@ -403,6 +405,9 @@ sb_status sb_soft_render(sb_soft *ctx, const sb_scene *scene, sb_interp interp, 
     int max_threads = (height + SB_ROW_BLOCK - 1) / SB_ROW_BLOCK;
     if (threads > max_threads) threads = max_threads;
     if (pool_start(ctx, threads - 1)) threads = 1;
+    if (grow((void **)&ctx->stats, &ctx->stats_cap, (size_t)threads, sizeof(sb_thread_stats)))
+        return SB_ERR_NOMEM;
+    job.kernels = sb_span_kernels_get();
     job.thread_count = threads;
     ctx->threads = threads;
     pool_run(ctx, &job);
@@ -432,4 +437,37 @@ void sb_soft_get_frame(sb_soft *ctx, sb_soft_frame *out) {
     out->triangles_drawn = ctx->tri_count;
 }
 
-const char *sb_soft_simd_level(void) { return "scalar"; }
+void sb_soft_last_spans(const sb_soft *ctx, size_t *spans, size_t *span_pixels) {
+    size_t s = 0, p = 0;
+    for (int i = 0; i < ctx->threads && ctx->stats; ++i) {
+        s += ctx->stats[i].spans;
+        p += ctx->stats[i].span_pixels;
+    }
+    *spans = s;
+    *span_pixels = p;
+}
+
+/* ------------------------------------------------------------ dispatch */
+
+static const sb_span_kernels *kernels_in_use;
+static pthread_once_t kernels_once = PTHREAD_ONCE_INIT;
+
+static void kernels_pick(void) {
+    const char *env = getenv("SB_SIMD");
+    int force_scalar = env && strcmp(env, "scalar") == 0;
+    kernels_in_use = &sb_span_kernels_scalar;
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_cpu_init();
+    if (!force_scalar && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+        kernels_in_use = &sb_span_kernels_avx2;
+#else
+    (void)force_scalar;
+#endif
+}
+
+const sb_span_kernels *sb_span_kernels_get(void) {
+    pthread_once(&kernels_once, kernels_pick);
+    return kernels_in_use;
+}
+
+const char *sb_soft_simd_level(void) { return sb_span_kernels_get()->name; }

@@ -21,7 +21,9 @@ typedef struct sb_soft sb_soft;
 /* Flags for sb_soft_render. */
 enum {
     SB_SOFT_NORMALS = 1u << 0, /* also write the interpolated unit normal per pixel */
-    SB_SOFT_SKIP = 1u << 1     /* also write the SB_SKIP_* mask per pixel */
+    SB_SOFT_SKIP = 1u << 1,    /* also write the SB_SKIP_* mask per pixel */
+    SB_SOFT_BARE = 1u << 2     /* benchmark baseline: depth test and write of a constant
+                                  shade 1, no interpolant (the fill-rate limit, issue 8) */
 };
 
 /* Bits of the skip mask: pixels that comparisons skip (SPEC §1, §3). */
@@ -63,8 +65,14 @@ sb_status sb_soft_render(sb_soft *ctx, const sb_scene *scene, sb_interp interp, 
  * region. The pointers stay valid until the next render or destroy. */
 void sb_soft_get_frame(sb_soft *ctx, sb_soft_frame *out);
 
-/* The SIMD level the span loops run at ("avx2" or "scalar"). */
+/* The SIMD level the span loops run at: "avx2" (AVX2 + FMA, found by CPU detection) or
+ * "scalar" (the portable build of the same kernels; forced by the environment variable
+ * SB_SIMD=scalar). Fixed at the first call. */
 const char *sb_soft_simd_level(void);
+
+/* Statistics of the last frame, for benchmarks: the spans (triangle rows with at least
+ * one pixel) and their pixels before the depth test. */
+void sb_soft_last_spans(const sb_soft *ctx, size_t *spans, size_t *span_pixels);
 
 /* The lighting function of SPEC §2 in double, for tests and references. */
 double sb_shade_ref(const sb_scene *scene, const double n[3]);

@@ -47,6 +47,12 @@ typedef struct sb_tri {
 
 typedef struct sb_band_job sb_band_job;
 
+/* Per-thread counters of a frame, one cache line each. */
+typedef struct sb_thread_stats {
+    size_t spans, span_pixels;
+    char pad[64 - 2 * sizeof(size_t)];
+} sb_thread_stats;
+
 struct sb_soft {
     int threads_cap;     /* 0: all cores */
     int threads;         /* threads in use */
@@ -74,6 +80,8 @@ struct sb_soft {
     int quit;
     unsigned last_flags;
     const struct sb_raster_job *job;
+    sb_thread_stats *stats; /* one per thread in use */
+    size_t stats_cap;
 };
 
 /* The rasterizer's job for one frame (raster.c). */
@@ -84,6 +92,7 @@ typedef struct sb_raster_job {
     unsigned flags;
     sb_light_f light;
     int thread_count;
+    const struct sb_span_kernels *kernels;
 } sb_raster_job;
 
 /* Rasterizes every triangle on the rows that belong to thread `index` of `count`

@@ -12,3 +12,5 @@ target_compile_definitions(sb_soft_tests PRIVATE
   SB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" SB_SHADEBENCH="$<TARGET_FILE:shadebench>")
 add_dependencies(sb_soft_tests shadebench)
 gtest_discover_tests(sb_soft_tests DISCOVERY_TIMEOUT 60)
+# The issue-8 benchmark lives in tests/perf (built with the soft tests).
+add_subdirectory(../perf perf)

@@ -1,0 +1,59 @@
+/* pipelines/soft/span.h: the span kernels' interface (internal to the soft path).
+ *
+ * raster.c finds each row's pixels [i0, i1) exactly and sets up, in double, what a
+ * span needs; the kernels (span_kernels.h, built twice: span_avx2.c with AVX2 + FMA,
+ * span_scalar.c portable) do the per-pixel work 8 pixels at a time. Which build runs
+ * is chosen once at run time (sb_span_kernels()). */
+#ifndef SB_SPAN_H
+#define SB_SPAN_H
+
+#include <stdint.h>
+
+#include "soft_internal.h"
+
+/* One span of one row. Pointers are the row's pixel 0. */
+typedef struct sb_span_out {
+    float *depth, *shade;
+    float *normals;  /* 3 per pixel, or NULL */
+    uint8_t *skip;   /* or NULL */
+    int i0, i1;
+    float z0, dz;    /* depth at pixel i0, and per pixel */
+    uint8_t bits;    /* SB_SKIP_* bits of every pixel the span writes */
+} sb_span_out;
+
+/* gouraud: shade s0 + k ds at pixel i0 + k. */
+typedef struct sb_gouraud_span {
+    float s0, ds;
+    const float *n0, *dn; /* for SB_SOFT_NORMALS only: n0 + k dn, normalized */
+} sb_gouraud_span;
+
+/* phong at pixel i0 + k: the linear normal n(k) = n0 + k dn, and
+ *   N.L = (nl0 + k dnl) / |n(k)|,  N.H = (nh0 + k dnh) / |n(k)|,
+ *   |n(k)|^2 = m + c (k - K - f)^2,  m, c >= 0
+ * (centred at its minimum K + f, K an integer, |f| <= 1/2: a sum of two non-negative
+ * terms, so it keeps its relative precision where the normal is short). `nearest`
+ * gives the project rule's normal where |n|^2 < 1e-12. */
+typedef struct sb_phong_span {
+    float nl0, dnl, nh0, dnh;
+    float m, c, K, f;
+    float n0[3], dn[3];
+    void (*nearest)(const void *ctx, int i, float n[3]);
+    const void *nearest_ctx;
+} sb_phong_span;
+
+typedef struct sb_span_kernels {
+    const char *name;
+    void (*bare)(const sb_span_out *o);
+    void (*gouraud)(const sb_span_out *o, const sb_gouraud_span *g);
+    void (*phong)(const sb_light_f *lt, const sb_span_out *o, const sb_phong_span *p);
+    /* ea: shade(slerp(a, b, s)), s = (x - xl)/(xr - xl) at pixel centres (SPEC §3). */
+    void (*ea)(const sb_light_f *lt, const float a[3], const float b[3], double xl, double xr,
+               const sb_span_out *o);
+} sb_span_kernels;
+
+extern const sb_span_kernels sb_span_kernels_avx2;
+extern const sb_span_kernels sb_span_kernels_scalar;
+/* The kernels in use: AVX2 when the CPU has AVX2 and FMA and SB_SIMD is not "scalar". */
+const sb_span_kernels *sb_span_kernels_get(void);
+
+#endif

@@ -1,0 +1,240 @@
+// tests/perf/bench_soft.cpp: the benchmark of issue 8 (the fast C software path).
+//
+// Renders icosphere scenes with the soft path (and with lavapipe, when the Vulkan
+// backend is built and --lavapipe is given) and writes one raw row per timed frame
+// to --csv, plus a summary (median and min over the frames) on stdout. All ratios in
+// PERFORMANCE.md are taken from the summary of one run of this program.
+//
+//   bench_soft [--frames N] [--warmup N] [--threads N] [--lavapipe] [--csv FILE]
+//              [--only fill|levels|geo|scaling] [--spec]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "scene.hpp"
+#include "soft.h"
+#ifdef SB_HAVE_VULKAN
+#include "vk_backend.hpp"
+#endif
+
+namespace {
+
+struct Options {
+    int frames = 30, warmup = 3, threads = 1;
+    bool lavapipe = false, spec = false;
+    std::string csv, only, interp; // --interp: only this interpolant (for profiling)
+};
+
+// A unit icosphere at the origin seen from z = 3 with a vertical field of view that
+// leaves a small margin: the sphere fills the image (about 70% of the pixels).
+std::string scene_text(int level, bool spec) {
+    std::string s =
+        "name = \"bench-sphere\"\n"
+        "[camera]\nkind = \"perspective\"\neye = [0.0, 0.0, 3.0]\ntarget = [0.0, 0.0, 0.0]\n"
+        "fovy_deg = 41.0\nnear = 0.5\nfar = 10.0\n"
+        "[light]\ndirection = [0.3, 0.4, 1.0]\n"
+        "[material]\nkd = 1.0\n";
+    if (spec) s += "ks = 0.5\nshininess = 32.0\n";
+    s += "[[mesh]]\ngenerator = \"icosphere\"\nlevel = " + std::to_string(level) + "\n";
+    return s;
+}
+
+sb::Scene make_scene(int level, bool spec, int w, int h) {
+    const char *tmp = std::getenv("TMPDIR");
+    std::string path = std::string(tmp ? tmp : "/tmp") + "/bench_soft_" + std::to_string(getpid()) +
+                       (spec ? "_spec" : "") + ".toml";
+    std::ofstream(path) << scene_text(level, spec);
+    sb::SceneOptions o;
+    o.width = w;
+    o.height = h;
+    o.level = level;
+    sb::Scene sc = sb::load_scene(path, o);
+    std::remove(path.c_str());
+    return sc;
+}
+
+struct Cell {
+    std::string backend, interp, scene;
+    int level, w, h, threads;
+    size_t triangles = 0, covered = 0, spans = 0, span_px = 0;
+    std::vector<double> ms;
+    double median() const {
+        std::vector<double> v = ms;
+        std::sort(v.begin(), v.end());
+        return v.empty() ? 0 : v[v.size() / 2];
+    }
+    double min() const { return ms.empty() ? 0 : *std::min_element(ms.begin(), ms.end()); }
+};
+
+double now_ms() {
+    using namespace std::chrono;
+    return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
+}
+
+// "bare" is the depth-test-and-write loop with a constant shade (SB_SOFT_BARE).
+Cell run_soft(const Options &opt, sb_soft *ctx, const sb::Scene &sc, const std::string &scene_name,
+              int level, const std::string &interp, int w, int h, int threads) {
+    Cell c{"soft", interp, scene_name, level, w, h, threads, 0, 0, 0, 0, {}};
+    if (!opt.interp.empty() && opt.interp != interp) return c;
+    bool bare = interp == "bare";
+    sb_interp ip = bare ? SB_INTERP_GOURAUD : sb_interp_from_name(interp.c_str());
+    unsigned flags = bare ? unsigned(SB_SOFT_BARE) : 0u;
+    sb_soft_set_threads(ctx, threads);
+    for (int f = 0; f < opt.warmup + opt.frames; ++f) {
+        double t0 = now_ms();
+        if (sb_soft_render(ctx, &sc.desc, ip, w, h, flags) != SB_OK) {
+            std::fprintf(stderr, "soft render failed\n");
+            std::exit(1);
+        }
+        double t1 = now_ms();
+        if (f >= opt.warmup) c.ms.push_back(t1 - t0);
+    }
+    sb_soft_frame fr;
+    sb_soft_get_frame(ctx, &fr);
+    c.triangles = fr.triangles_in;
+    for (size_t i = 0; i < size_t(w) * h; ++i) c.covered += fr.covered[i];
+    sb_soft_last_spans(ctx, &c.spans, &c.span_px);
+    return c;
+}
+
+#ifdef SB_HAVE_VULKAN
+Cell run_lavapipe(const Options &opt, sb::vk::Context &vk, const sb::Scene &sc,
+                  const std::string &scene_name, int level, const std::string &interp, int w, int h,
+                  int threads) {
+    Cell c{"lavapipe", interp, scene_name, level, w, h, threads, 0, 0, 0, 0, {}};
+    if (!opt.interp.empty() && opt.interp != interp) return c;
+    sb::vk::Renderer r(vk, sc.desc, sb_interp_from_name(interp.c_str()), w, h, false);
+    for (int f = 0; f < opt.warmup + opt.frames; ++f) {
+        sb::vk::FrameTiming t = r.draw();
+        if (f >= opt.warmup) c.ms.push_back(t.host_ms);
+    }
+    sb::vk::Readback rb;
+    r.read(rb);
+    c.triangles = r.triangles();
+    for (uint8_t v : rb.covered) c.covered += v;
+    return c;
+}
+#endif
+
+void print_header() {
+    std::printf("%-9s %-9s %-6s %5s %9s %5s %3s %9s %9s %9s %8s %8s %7s\n", "backend", "interp", "scene",
+                "level", "tris", "size", "thr", "ms_med", "ms_min", "Mpix/s", "Mtri/s", "covered", "avgspan");
+}
+
+void print_cell(const Cell &c) {
+    double med = c.median();
+    double mpix = c.covered / (med * 1e3), mtri = c.triangles / (med * 1e3);
+    double span = c.spans ? double(c.span_px) / c.spans : 0.0;
+    std::printf("%-9s %-9s %-6s %5d %9zu %5d %3d %9.3f %9.3f %9.1f %8.2f %8zu %7.1f\n", c.backend.c_str(),
+                c.interp.c_str(), c.scene.c_str(), c.level, c.triangles, c.w, c.threads, med, c.min(), mpix,
+                mtri, c.covered, span);
+    std::fflush(stdout);
+}
+
+} // namespace
+
+int main(int argc, char **argv) {
+    Options opt;
+    for (int i = 1; i < argc; ++i) {
+        std::string a = argv[i];
+        auto next = [&]() -> std::string {
+            if (i + 1 >= argc) {
+                std::fprintf(stderr, "bench_soft: %s needs a value\n", a.c_str());
+                std::exit(2);
+            }
+            return argv[++i];
+        };
+        if (a == "--frames") opt.frames = std::atoi(next().c_str());
+        else if (a == "--warmup") opt.warmup = std::atoi(next().c_str());
+        else if (a == "--threads") opt.threads = std::atoi(next().c_str());
+        else if (a == "--lavapipe") opt.lavapipe = true;
+        else if (a == "--spec") opt.spec = true;
+        else if (a == "--csv") opt.csv = next();
+        else if (a == "--only") opt.only = next();
+        else if (a == "--interp") opt.interp = next();
+        else {
+            std::fprintf(stderr, "usage: bench_soft [--frames N] [--warmup N] [--threads N] [--lavapipe]\n"
+                                 "                  [--spec] [--csv FILE] [--only fill|levels|geo|scaling]\n");
+            return 2;
+        }
+    }
+    if (opt.frames < 1 || opt.threads < 1) {
+        std::fprintf(stderr, "bench_soft: --frames and --threads must be >= 1\n");
+        return 2;
+    }
+    std::printf("# soft SIMD level: %s; threads %d; %d frames after %d warm-up\n", sb_soft_simd_level(),
+                opt.threads, opt.frames, opt.warmup);
+    std::vector<Cell> cells;
+    sb_soft *ctx = sb_soft_create();
+#ifdef SB_HAVE_VULKAN
+    std::unique_ptr<sb::vk::Context> vk;
+    if (opt.lavapipe) {
+        sb::vk::DeviceOptions dopt;
+        dopt.threads = opt.threads;
+        vk = sb::vk::create_context(dopt);
+        std::printf("# lavapipe: %s, LP_NUM_THREADS=%d\n", sb::vk::device_info(*vk).driver_info.c_str(),
+                    opt.threads);
+    }
+#else
+    if (opt.lavapipe) std::printf("# lavapipe: the Vulkan backend is not built\n");
+#endif
+    print_header();
+    auto add = [&](Cell c) {
+        if (c.ms.empty()) return;
+        print_cell(c);
+        cells.push_back(std::move(c));
+    };
+    auto want = [&](const char *part) { return opt.only.empty() || opt.only == part; };
+    const int big = 2048;
+    if (want("fill")) {
+        sb::Scene sc = make_scene(3, opt.spec, big, big);
+        for (const char *ip : {"bare", "gouraud", "phong", "ea", "ea-direct"})
+            add(run_soft(opt, ctx, sc, "fill", 3, ip, big, big, opt.threads));
+#ifdef SB_HAVE_VULKAN
+        if (vk)
+            for (const char *ip : {"gouraud", "phong", "ea"})
+                add(run_lavapipe(opt, *vk, sc, "fill", 3, ip, big, big, opt.threads));
+#endif
+    }
+    if (want("scaling")) {
+        sb::Scene sc = make_scene(3, opt.spec, big, big);
+        for (int t : {1, 2})
+            for (const char *ip : {"gouraud", "phong", "ea"}) add(run_soft(opt, ctx, sc, "fill", 3, ip, big, big, t));
+    }
+    if (want("levels")) {
+        for (int level = 3; level <= 7; ++level) {
+            sb::Scene sc = make_scene(level, opt.spec, big, big);
+            for (const char *ip : {"gouraud", "phong", "ea"})
+                add(run_soft(opt, ctx, sc, "levels", level, ip, big, big, opt.threads));
+        }
+    }
+    if (want("geo")) {
+        sb::Scene sc = make_scene(8, opt.spec, 1024, 1024);
+        for (const char *ip : {"bare", "gouraud", "phong", "ea"})
+            add(run_soft(opt, ctx, sc, "geo", 8, ip, 1024, 1024, opt.threads));
+#ifdef SB_HAVE_VULKAN
+        if (vk) add(run_lavapipe(opt, *vk, sc, "geo", 8, "gouraud", 1024, 1024, opt.threads));
+#endif
+    }
+    sb_soft_destroy(ctx);
+    if (!opt.csv.empty()) {
+        std::ofstream out(opt.csv);
+        out << "schema_version,backend,interp,scene,mesh_level,width,height,threads,triangles,covered,"
+               "spans,span_px,simd,frame,ms\n";
+        for (const Cell &c : cells)
+            for (size_t f = 0; f < c.ms.size(); ++f)
+                out << 1 << ',' << c.backend << ',' << c.interp << ',' << c.scene << ',' << c.level << ','
+                    << c.w << ',' << c.h << ',' << c.threads << ',' << c.triangles << ',' << c.covered << ','
+                    << c.spans << ',' << c.span_px << ',' << sb_soft_simd_level() << ',' << f << ','
+                    << c.ms[f] << '\n';
+    }
+    return 0;
+}
