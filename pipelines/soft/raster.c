@@ -77,6 +77,7 @@ typedef struct ea_edge {
     const double *na, *nb;
     sb_slerp_d sl;
     double ya, inv_dy; /* window y of the top vertex, 1 / (yb - ya) */
+    double xa, slope;  /* window x of the top vertex, (xb - xa) / (yb - ya) */
     int j_top;         /* first row of the edge; anchors at j_top + m K */
     int j;             /* row of the state below, INT_MIN when none */
     float n[3], e[3], k;
@@ -88,6 +89,8 @@ static void ea_edge_init(ea_edge *ed, const sb_wvert *a, const sb_wvert *b) {
     sb_slerp_prepare(a->nd, b->nd, &ed->sl);
     ed->ya = a->Y / 256.0;
     ed->inv_dy = 256.0 / ((double)b->Y - a->Y);
+    ed->xa = a->X / 256.0;
+    ed->slope = ((double)b->X - a->X) / ((double)b->Y - a->Y);
     ed->j_top = (int)ceil_div((int64_t)a->Y - 128, 256);
     ed->j = INT_MIN;
     double w = ed->sl.mode == SB_SLERP_SIN ? ed->sl.theta * ed->inv_dy : 0.0;
@@ -121,7 +124,13 @@ static inline void ea_edge_step(ea_edge *ed) {
 }
 
 /* Moves the edge's state to row j, deterministically: from the anchor at or above j. */
-static void ea_edge_seek(ea_edge *ed, int j, float out[3]) {
+static inline void ea_edge_seek(ea_edge *ed, int j, float out[3]) {
+    if (ed->j == j - 1 && (j - ed->j_top) % SB_EA_EDGE_ANCHOR != 0 &&
+        ed->sl.mode != SB_SLERP_NEAREST) { /* the next row, not an anchor: one step */
+        ea_edge_step(ed);
+        memcpy(out, ed->n, sizeof ed->n);
+        return;
+    }
     if (ed->sl.mode == SB_SLERP_NEAREST) {
         double n[3];
         ea_edge_eval_d(ed, j, n);
@@ -333,12 +342,12 @@ static double edge_x_at(const sb_wvert *a, const sb_wvert *b, double yc) {
 static void ea_row_setup(const tri_setup *t, ea_tri *et, int j, ea_row *r) {
     double yc = j + 0.5;
     int upper = 256 * (int64_t)j + 128 < t->v[1]->Y;
-    const sb_wvert *sa = upper ? t->v[0] : t->v[1], *sb = upper ? t->v[1] : t->v[2];
     ea_edge *se = upper ? &et->s01 : &et->s12;
     float nlong[3], nshort[3];
     ea_edge_seek(&et->lng, j, nlong);
     ea_edge_seek(se, j, nshort);
-    double xlong = edge_x_at(t->v[0], t->v[2], yc), xshort = edge_x_at(sa, sb, yc);
+    double xlong = et->lng.xa + et->lng.slope * (yc - et->lng.ya);
+    double xshort = se->xa + se->slope * (yc - se->ya);
     /* The point with the smaller x is the left one. */
     int short_left = xshort < xlong;
     r->xl = short_left ? xshort : xlong;

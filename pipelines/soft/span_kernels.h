@@ -185,12 +185,25 @@ static void put_slow(const sb_span_out *o, int p, int n, vf z, vf sh, const vf *
 }
 
 /* SPEC §2 per lane; the terms whose coefficient is 0 are compiled out (kd, ks are
- * constants after inlining). pow stays a libm call per lane: specular is not on the
+ * constants after inlining). The coefficients are broadcast once per span into locals:
+ * read through the light pointer they would be reloaded after every store (a float
+ * store may alias them). pow stays a libm call per lane: specular is not on the
  * fill-bound benchmark (PERFORMANCE.md). */
-static inline __attribute__((always_inline)) vf shade_v(const sb_light_f *lt, vf nl, vf nh, const int kd, const int ks) {
-    vf v = vset1(lt->ka);
-    if (kd) v = vfma(vset1(lt->kd), vmax(nl, vset1(0.0f)), v);
-    if (ks) v = vfma(vset1(lt->ks), vlane_fn(vmax(nh, vset1(0.0f)), powf, lt->shininess), v);
+typedef struct shade_c {
+    vf ka, kd, ks, zero;
+    float shininess;
+} shade_c;
+
+static inline shade_c shade_setup(const sb_light_f *lt) {
+    shade_c c = {vset1(lt->ka), vset1(lt->kd), vset1(lt->ks), vset1(0.0f), lt->shininess};
+    return c;
+}
+
+static inline __attribute__((always_inline)) vf shade_v(const shade_c *sc, vf nl, vf nh,
+                                                        const int kd, const int ks) {
+    vf v = sc->ka;
+    if (kd) v = vfma(sc->kd, vmax(nl, sc->zero), v);
+    if (ks) v = vfma(sc->ks, vlane_fn(vmax(nh, sc->zero), powf, sc->shininess), v);
     return v;
 }
 
@@ -241,13 +254,14 @@ static inline __attribute__((always_inline)) void phong_loop(const sb_light_f *l
     vf z0 = vset1(o->z0), dz = vset1(o->dz);
     vf nl0 = vset1(ps->nl0), dnl = vset1(ps->dnl), nh0 = vset1(ps->nh0), dnh = vset1(ps->dnh);
     vf m = vset1(ps->m), cc = vset1(ps->c), f = vset1(ps->f);
+    shade_c sc = shade_setup(lt);
     for (int c = 0; c < n; c += 8, k = vadd(k, eight)) {
         vf u = vsub(vsub(k, K), f); /* k - K is exact while |K| < 2^24 */
         vf len2 = vfma(vmul(cc, u), u, m);
         vf inv = vrsqrt(len2);
         vf nl = kd ? vmul(vfma(k, dnl, nl0), inv) : nl0;
         vf nh = ks ? vmul(vfma(k, dnh, nh0), inv) : nh0;
-        vf sh = shade_v(lt, nl, nh, kd, ks);
+        vf sh = shade_v(&sc, nl, nh, kd, ks);
         vf z = vfma(k, dz, z0);
         int tail = n - c;
         int tiny = vbits(vand(vlt(len2, vset1(1e-12f)), vtail(tail < 8 ? tail : 8)));
@@ -313,9 +327,8 @@ static void k_phong(const sb_light_f *lt, const sb_span_out *o, const sb_phong_s
 #define SB_EA_CH 5 /* N.L, N.H, n.x, n.y, n.z */
 
 typedef struct ea_setup {
-    int nch;            /* channels in use */
-    float P[SB_EA_CH], Q[SB_EA_CH];
-    float theta;
+    float P[SB_EA_CH], Q[SB_EA_CH]; /* the normal's channels (2..4) only on the slow path */
+    float theta, cth, inv_sth;
     int lerp;
     double xl, inv_w;
 } ea_setup;
@@ -383,6 +396,8 @@ static inline __attribute__((always_inline)) void ea_loop(const sb_light_f *lt,
     vf P0 = vset1(es->P[0]), Q0 = vset1(es->Q[0]), P1 = vset1(es->P[1]), Q1 = vset1(es->Q[1]);
     vf d0 = vset1(0.0f), e0 = d0, d1 = d0, e1 = d0;
     vf z0 = vset1(o->z0), dz = vset1(o->dz), k = viota(), eight = vset1(8.0f);
+    shade_c sc = shade_setup(lt);
+    float *depth = o->depth, *shade = o->shade;
     if (es->lerp) {
         /* theta < 1e-6: (1-s) a + s b, stepped by e = 8 (b - a)/(xr - xl) */
         vf lin = vset1(8.0f * (float)es->inv_w);
@@ -392,7 +407,7 @@ static inline __attribute__((always_inline)) void ea_loop(const sb_light_f *lt,
             if (ks) { d1 = vfma(Q1, s, P1); e1 = vmul(Q1, lin); }
             int end = c + SB_EA_SPAN_ANCHOR < n ? c + SB_EA_SPAN_ANCHOR : n;
             for (; c < end; c += 8, k = vadd(k, eight)) {
-                put_fast(o, o->i0 + c, n - c, vfma(k, dz, z0), shade_v(lt, d0, d1, kd, ks));
+                put_fast(o, o->i0 + c, n - c, vfma(k, dz, z0), shade_v(&sc, d0, d1, kd, ks));
                 if (kd) d0 = vadd(d0, e0);
                 if (ks) d1 = vadd(d1, e1);
             }
@@ -416,19 +431,33 @@ static inline __attribute__((always_inline)) void ea_loop(const sb_light_f *lt,
         vf esn = vfnma(st.eh, sph, vmul(st.s8, cph));                    /* sin(phi+8w) - sin */
         if (kd) EA_SEED(d0, e0, P0, Q0, cph, sph, ec, esn);
         if (ks) EA_SEED(d1, e1, P1, Q1, cph, sph, ec, esn);
+        /* full chunks, then the masked tail */
         int end = c + SB_EA_SPAN_ANCHOR < n ? c + SB_EA_SPAN_ANCHOR : n;
-        for (; c < end; c += 8, k = vadd(k, eight)) {
-            put_fast(o, o->i0 + c, n - c, vfma(k, dz, z0), shade_v(lt, d0, d1, kd, ks));
+        for (; c + 8 <= end; c += 8, k = vadd(k, eight)) {
+            float *dp = depth + o->i0 + c;
+            vf z = vfma(k, dz, z0);
+            vm msk = vlt(z, vload(dp));
+            vmaskstore(dp, msk, z);
+            vmaskstore(shade + o->i0 + c, msk, shade_v(&sc, d0, d1, kd, ks));
             if (kd) { d0 = vadd(d0, e0); e0 = vfnma(st.kap, d0, e0); }
             if (ks) { d1 = vadd(d1, e1); e1 = vfnma(st.kap, d1, e1); }
+        }
+        if (c < end) {
+            put_fast(o, o->i0 + c, end - c, vfma(k, dz, z0), shade_v(&sc, d0, d1, kd, ks));
+            c = end;
         }
     }
 }
 
 /* The same recurrence for every channel, with the normals and the skip mask (not the
  * timed path; the values are those of ea_loop, channel by channel). */
-static void ea_loop_slow(const sb_light_f *lt, const sb_span_out *o, const ea_setup *es) {
+static void ea_loop_slow(const sb_light_f *lt, const sb_span_out *o, ea_setup *es,
+                         const float a[3], const float b[3]) {
     int n = o->i1 - o->i0;
+    for (int q = 0; q < 3; ++q) {
+        es->P[2 + q] = a[q];
+        es->Q[2 + q] = es->lerp ? b[q] - a[q] : (b[q] - es->cth * a[q]) * es->inv_sth;
+    }
     vf P[SB_EA_CH], Q[SB_EA_CH], d[SB_EA_CH], e[SB_EA_CH];
     for (int ch = 0; ch < SB_EA_CH; ++ch) {
         P[ch] = vset1(es->P[ch]);
@@ -437,6 +466,7 @@ static void ea_loop_slow(const sb_light_f *lt, const sb_span_out *o, const ea_se
     }
     vf z0 = vset1(o->z0), dz = vset1(o->dz), k = viota(), eight = vset1(8.0f);
     vf cph, sph, lin = vset1(8.0f * (float)es->inv_w);
+    shade_c sc = shade_setup(lt);
     ea_steps st = {vset1(0.0f), vset1(0.0f), vset1(0.0f), vset1(1.0f), vset1(0.0f)};
     if (!es->lerp) ea_start(es, o->i0, n, &cph, &sph, &st);
     for (int a = 0, c = 0; c < n; ++a) {
@@ -462,7 +492,7 @@ static void ea_loop_slow(const sb_light_f *lt, const sb_span_out *o, const ea_se
         }
         int end = c + SB_EA_SPAN_ANCHOR < n ? c + SB_EA_SPAN_ANCHOR : n;
         for (; c < end; c += 8, k = vadd(k, eight)) {
-            vf sh = shade_v(lt, d[0], d[1], lt->use_kd, lt->use_ks);
+            vf sh = shade_v(&sc, d[0], d[1], lt->use_kd, lt->use_ks);
             put_slow(o, o->i0 + c, n - c, vfma(k, dz, z0), sh, o->normals ? d + 2 : NULL, 0);
             for (int ch = 0; ch < SB_EA_CH; ++ch) {
                 d[ch] = vadd(d[ch], e[ch]);
@@ -483,10 +513,10 @@ static void k_ea(const sb_light_f *lt, const float a[3], const float b[3], doubl
     float y = sqrtf(u2), x = sqrtf(v2);
     float theta = (y > 0.0f || x > 0.0f) ? 2.0f * atan2_pos(y, x) : 0.0f;
     if (theta > (float)SB_THETA_SKIP) o.bits |= SB_SKIP_NEAR_OPPOSITE;
-    float dl[SB_EA_CH] = {a[0] * lt->l[0] + a[1] * lt->l[1] + a[2] * lt->l[2],
-                          a[0] * lt->h[0] + a[1] * lt->h[1] + a[2] * lt->h[2], a[0], a[1], a[2]};
-    float dr[SB_EA_CH] = {b[0] * lt->l[0] + b[1] * lt->l[1] + b[2] * lt->l[2],
-                          b[0] * lt->h[0] + b[1] * lt->h[1] + b[2] * lt->h[2], b[0], b[1], b[2]};
+    float dl[2] = {a[0] * lt->l[0] + a[1] * lt->l[1] + a[2] * lt->l[2],
+                   a[0] * lt->h[0] + a[1] * lt->h[1] + a[2] * lt->h[2]};
+    float dr[2] = {b[0] * lt->l[0] + b[1] * lt->l[1] + b[2] * lt->l[2],
+                   b[0] * lt->h[0] + b[1] * lt->h[1] + b[2] * lt->h[2]};
     double wd = xr - xl, inv_w = wd > 0.0 ? 1.0 / wd : 0.0;
     if (theta > (float)SB_THETA_DEFINED) {
         /* Project rule beyond pi - 1e-3: the nearest endpoint, a for s < 1/2. */
@@ -515,12 +545,14 @@ static void k_ea(const sb_light_f *lt, const float a[3], const float b[3], doubl
         cth = (v2 - u2) / (v2 + u2);          /* cos(2h), tan h = y/x */
         inv_sth = (v2 + u2) / (2.0f * x * y); /* 1/sin(2h) */
     }
-    for (int ch = 0; ch < SB_EA_CH; ++ch) {
+    es.cth = cth;
+    es.inv_sth = inv_sth;
+    for (int ch = 0; ch < 2; ++ch) {
         es.P[ch] = dl[ch];
         es.Q[ch] = es.lerp ? dr[ch] - dl[ch] : (dr[ch] - cth * dl[ch]) * inv_sth;
     }
     int kd = lt->use_kd, ks = lt->use_ks;
-    if (SB_SLOW(&o)) ea_loop_slow(lt, &o, &es);
+    if (SB_SLOW(&o)) ea_loop_slow(lt, &o, &es, a, b);
     else if (kd && !ks) ea_loop(lt, &o, &es, 1, 0);
     else if (!kd && ks) ea_loop(lt, &o, &es, 0, 1);
     else if (kd && ks) ea_loop(lt, &o, &es, 1, 1);

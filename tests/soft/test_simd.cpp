@@ -1,0 +1,166 @@
+// The fast soft path (issue 8): both span-kernel builds against the float64 definitions
+// on long spans, the dispatch, and the image's independence of the thread count.
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+extern "C" {
+#include "span.h"
+}
+
+namespace {
+
+const sb_span_kernels *kKernels[] = {&sb_span_kernels_avx2, &sb_span_kernels_scalar};
+
+bool runnable(const sb_span_kernels *k) {
+    if (k == &sb_span_kernels_scalar) return true;
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+}
+
+sb_scene light_scene(double kd, double ks, double shininess) {
+    sb_scene sc{};
+    double l[3] = {0.3, 0.4, 1.0}, n = std::sqrt(0.09 + 0.16 + 1.0);
+    for (int i = 0; i < 3; ++i) sc.light_eye[i] = l[i] / n;
+    double h[3] = {sc.light_eye[0], sc.light_eye[1], sc.light_eye[2] + 1.0};
+    double hn = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+    for (int i = 0; i < 3; ++i) sc.half_eye[i] = h[i] / hn;
+    sc.material = {0.0, kd, ks, shininess};
+    return sc;
+}
+
+// Unit a, and b at angle theta from it in a plane tilted against the light.
+void endpoints(double theta, double a[3], double b[3]) {
+    double u[3] = {0.0, 0.6, 0.8}, v[3] = {1.0, 0.0, 0.0};
+    for (int i = 0; i < 3; ++i) {
+        a[i] = u[i];
+        b[i] = std::cos(theta) * u[i] + std::sin(theta) * v[i];
+    }
+}
+
+// Worst |shade - shade(slerp)| over one span of `width` px run by kernel k.
+double ea_span_error(const sb_span_kernels *k, const sb_scene &sc, double theta, int width) {
+    double a[3], b[3];
+    endpoints(theta, a, b);
+    float af[3], bf[3];
+    double ad[3], bd[3];
+    for (int i = 0; i < 3; ++i) {
+        af[i] = float(a[i]);
+        bf[i] = float(b[i]);
+        ad[i] = af[i]; // the definition on the kernel's float inputs
+        bd[i] = bf[i];
+    }
+    sb_light_f lt;
+    sb_light_setup(&sc, &lt);
+    std::vector<float> shade(width), depth(width, 1.0f);
+    double xl = 0.25, xr = width - 0.25;
+    sb_span_out o = {depth.data(), shade.data(), nullptr, nullptr, 0, width, 0.5f, 0.0f, 0};
+    k->ea(&lt, af, bf, xl, xr, &o);
+    double worst = 0;
+    for (int i = 0; i < width; ++i) {
+        double n[3];
+        sb_slerp_ref(ad, bd, (i + 0.5 - xl) / (xr - xl), n);
+        worst = std::max(worst, std::fabs(shade[i] - sb_shade_ref(&sc, n)));
+    }
+    return worst;
+}
+
+} // namespace
+
+TEST(Simd, LevelIsOneOfTheBuildsAndScalarIsForcedByTheEnvironment) {
+    std::string level = sb_soft_simd_level();
+    EXPECT_TRUE(level == "avx2" || level == "scalar") << level;
+    const char *env = std::getenv("SB_SIMD");
+    if (env && std::string(env) == "scalar") EXPECT_EQ(level, "scalar");
+    else EXPECT_EQ(level, runnable(&sb_span_kernels_avx2) ? "avx2" : "scalar");
+}
+
+TEST(Simd, EaKernelsWithin1e4OfSlerpOnSpansUpTo16384Px) {
+    const double angles[] = {0.0, 1e-7, 1e-4, 0.01, 0.5, 1.0, 2.0, 3.0, 179.0 * M_PI / 180.0};
+    const int widths[] = {1, 3, 8, 9, 17, 64, 65, 1000, 1025, 4096, 16384};
+    for (const sb_span_kernels *k : kKernels) {
+        if (!runnable(k)) continue;
+        for (int spec = 0; spec < 2; ++spec) {
+            sb_scene sc = spec ? light_scene(0.7, 0.5, 20.0) : light_scene(1.0, 0.0, 32.0);
+            for (double th : angles)
+                for (int w : widths)
+                    EXPECT_LE(ea_span_error(k, sc, th, w), 1e-4)
+                        << k->name << " theta " << th << " width " << w << " spec " << spec;
+        }
+    }
+}
+
+TEST(Simd, EaKernelsWriteOnlyTheirSpanAndTestDepth) {
+    for (const sb_span_kernels *k : kKernels) {
+        if (!runnable(k)) continue;
+        sb_scene sc = light_scene(1.0, 0.0, 32.0);
+        sb_light_f lt;
+        sb_light_setup(&sc, &lt);
+        float a[3] = {0, 0.6f, 0.8f}, b[3] = {0.8f, 0.6f, 0};
+        std::vector<float> shade(40, -7.0f), depth(40, 1.0f);
+        depth[10] = 0.25f; // nearer than the span: keeps its value
+        sb_span_out o = {depth.data(), shade.data(), nullptr, nullptr, 3, 21, 0.5f, 0.0f, 0};
+        k->ea(&lt, a, b, 3.0, 21.0, &o);
+        for (int i = 0; i < 40; ++i) {
+            bool inside = i >= 3 && i < 21 && i != 10;
+            EXPECT_EQ(shade[i] != -7.0f, inside) << k->name << " pixel " << i;
+        }
+        EXPECT_EQ(depth[10], 0.25f);
+    }
+}
+
+namespace {
+std::string sphere_toml(int level, double ks) {
+    return "name = \"sphere\"\n[camera]\neye = [0.0, 0.0, 3.0]\ntarget = [0.0, 0.0, 0.0]\n"
+           "fovy_deg = 41.0\n[light]\ndirection = [0.3, 0.4, 1.0]\n[material]\nkd = 0.8\nks = " +
+           std::to_string(ks) + "\n[[mesh]]\ngenerator = \"icosphere\"\nlevel = " + std::to_string(level) + "\n";
+}
+
+std::vector<float> render_raw(const sb::Scene &sc, sb_interp ip, int w, int h, int threads, unsigned flags) {
+    sb_soft *ctx = sb_soft_create();
+    sb_soft_set_threads(ctx, threads);
+    EXPECT_EQ(sb_soft_render(ctx, &sc.desc, ip, w, h, flags), SB_OK);
+    sb_soft_frame f;
+    sb_soft_get_frame(ctx, &f);
+    size_t n = size_t(w) * h;
+    std::vector<float> out(f.shade, f.shade + n);
+    out.insert(out.end(), f.depth, f.depth + n);
+    if (f.normals) out.insert(out.end(), f.normals, f.normals + 3 * n);
+    if (f.skip)
+        for (size_t i = 0; i < n; ++i) out.push_back(f.skip[i]);
+    sb_soft_destroy(ctx);
+    return out;
+}
+} // namespace
+
+TEST(Threads, ImageIsBitIdenticalForEveryThreadCount) {
+    for (double ks : {0.0, 0.4}) {
+        sb::Scene sc = sbt::scene_from_text(sphere_toml(3, ks), 301, 517);
+        for (sb_interp ip : {SB_INTERP_GOURAUD, SB_INTERP_PHONG, SB_INTERP_EA, SB_INTERP_EA_DIRECT})
+            for (unsigned flags : {0u, unsigned(SB_SOFT_SKIP | SB_SOFT_NORMALS)}) {
+                std::vector<float> one = render_raw(sc, ip, 301, 517, 1, flags);
+                for (int t : {2, 3, 7}) {
+                    std::vector<float> many = render_raw(sc, ip, 301, 517, t, flags);
+                    ASSERT_EQ(one.size(), many.size());
+                    EXPECT_EQ(std::memcmp(one.data(), many.data(), one.size() * sizeof(float)), 0)
+                        << sb_interp_name(ip) << " threads " << t << " flags " << flags << " ks " << ks;
+                }
+            }
+    }
+}
+
+TEST(Threads, FlagsDoNotChangeTheShade) {
+    // The skip mask and normals are written by the same kernels: the shade stays the same.
+    sb::Scene sc = sbt::scene_from_text(sphere_toml(2, 0.4), 256, 256);
+    for (sb_interp ip : {SB_INTERP_GOURAUD, SB_INTERP_PHONG, SB_INTERP_EA}) {
+        std::vector<float> plain = render_raw(sc, ip, 256, 256, 2, 0);
+        std::vector<float> flagged = render_raw(sc, ip, 256, 256, 2, SB_SOFT_SKIP | SB_SOFT_NORMALS);
+        EXPECT_EQ(std::memcmp(plain.data(), flagged.data(), 2 * 256 * 256 * sizeof(float)), 0)
+            << sb_interp_name(ip);
+    }
+}
