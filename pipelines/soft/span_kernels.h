@@ -62,6 +62,13 @@ static inline void vquadrant(vf q, vf sr, vf cr, vf *s, vf *c) {
     *s = _mm256_xor_ps(s1, sgn_s);
     *c = _mm256_xor_ps(c1, sgn_c);
 }
+/* lanes 4..7 from b, 0..3 from a */
+static inline vf vhigh_from(vf a, vf b) { return _mm256_blend_ps(a, b, 0xF0); }
+static inline vf vbcast_lane(vf v, int l) { return _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(l)); }
+static inline vf vdup_low4(vf v) { return _mm256_permute2f128_ps(v, v, 0x00); }
+static inline vf vsetr8(float a, float b, float c, float d, float e, float f, float g, float h) {
+    return _mm256_setr_ps(a, b, c, d, e, f, g, h);
+}
 #define SB_KERNELS sb_span_kernels_avx2
 #define SB_KERNEL_NAME "avx2"
 #else
@@ -95,6 +102,13 @@ static inline void vquadrant(vf q, vf sr, vf cr, vf *s, vf *c) {
         s->v[l] = (qi & 2) ? -s1 : s1;
         c->v[l] = ((qi + 1) & 2) ? -c1 : c1;
     }
+}
+static inline vf vhigh_from(vf a, vf b) { vf r; SB_LANES(r.v[l_] = l_ < 4 ? a.v[l_] : b.v[l_]); return r; }
+static inline vf vbcast_lane(vf v, int l) { return vset1(v.v[l]); }
+static inline vf vdup_low4(vf v) { vf r; SB_LANES(r.v[l_] = v.v[l_ & 3]); return r; }
+static inline vf vsetr8(float a, float b, float c, float d, float e, float f, float g, float h) {
+    vf r = {{a, b, c, d, e, f, g, h}};
+    return r;
 }
 #define SB_KERNELS sb_span_kernels_scalar
 #define SB_KERNEL_NAME "scalar"
@@ -352,32 +366,24 @@ typedef struct ea_steps {
  * 64w, and lanes 4..7 of the phase are lanes 0..3 turned by 4w. */
 static inline void ea_start(const ea_setup *es, int p, int n, vf *cph, vf *sph, ea_steps *st) {
     vf th = vset1(es->theta);
+    vf ph = vmul(th, ea_lane_s(es, p));
     if (n <= 8) {
-        vsincos(vmul(th, ea_lane_s(es, p)), sph, cph);
+        vsincos(ph, sph, cph);
         return;
     }
-    float w = (float)(es->theta * es->inv_w), ph[8], sv[8], cv[8];
-    vstore(ph, vmul(th, ea_lane_s(es, p)));
-    ph[4] = 4.0f * w;
-    ph[5] = 64.0f * w;
-    ph[6] = ph[7] = 0.0f;
+    vf w = vset1((float)(es->theta * es->inv_w));
     vf s, c;
-    vsincos(vload(ph), &s, &c);
-    vstore(sv, s);
-    vstore(cv, c);
-    float s4 = sv[4], c4 = cv[4];
-    st->c64 = vset1(cv[5]);
-    st->s64 = vset1(sv[5]);
-    for (int l = 0; l < 4; ++l) { /* (c + i s) (c4 + i s4) */
-        float cl = cv[l], sl = sv[l];
-        cv[l + 4] = cl * c4 - sl * s4;
-        sv[l + 4] = sl * c4 + cl * s4;
-    }
-    st->kap = vset1(4.0f * s4 * s4);
-    st->eh = vset1(2.0f * s4 * s4);
-    st->s8 = vset1(2.0f * s4 * c4);
-    *cph = vload(cv);
-    *sph = vload(sv);
+    vsincos(vhigh_from(ph, vmul(w, vsetr8(0, 0, 0, 0, 4, 64, 0, 0))), &s, &c);
+    vf s4 = vbcast_lane(s, 4), c4 = vbcast_lane(c, 4);
+    st->c64 = vbcast_lane(c, 5);
+    st->s64 = vbcast_lane(s, 5);
+    vf sl = vdup_low4(s), cl = vdup_low4(c); /* (c + i s) (c4 + i s4) */
+    *cph = vhigh_from(c, vfnma(sl, s4, vmul(cl, c4)));
+    *sph = vhigh_from(s, vfma(cl, s4, vmul(sl, c4)));
+    vf s4s4 = vmul(s4, s4);
+    st->kap = vmul(vset1(4.0f), s4s4);
+    st->eh = vmul(vset1(2.0f), s4s4);
+    st->s8 = vmul(vset1(2.0f), vmul(s4, c4));
 }
 
 /* Lane state of one channel P cos + Q sin: d = f(phi), e = f(phi + 8w) - f(phi), with
