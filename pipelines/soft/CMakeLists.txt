@@ -12,6 +12,7 @@ target_include_directories(sb_soft PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SO
 target_link_libraries(sb_soft PUBLIC m Threads::Threads)
 set_target_properties(sb_soft PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Only the AVX2 kernels may use AVX2; everything else runs on any x86-64 (runtime
-# dispatch in soft.c). No -ffast-math: NaN and Inf must stay visible (tests/hard).
-set_source_files_properties(span_avx2.c PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-O3")
-set_source_files_properties(span_scalar.c PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize;-O3")
+# dispatch in soft.c). No -ffast-math: NaN and Inf must stay visible (tests/hard);
+# -fno-math-errno only lets sqrtf be one instruction (errno is not used).
+set_source_files_properties(span_avx2.c PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-O3;-fno-math-errno")
+set_source_files_properties(span_scalar.c PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize;-O3;-fno-math-errno")
