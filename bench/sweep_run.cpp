@@ -167,8 +167,16 @@ void Sweep::prepare_tables() {
         for (const CsvTable *t : {&timings_, &summary_, &errors_}) t->create();
         return;
     }
-    for (const CsvTable *t : {&timings_, &summary_, &errors_})
+    for (const CsvTable *t : {&timings_, &summary_, &errors_}) {
+        // Killed between meta.json and the tables' headers: start the table afresh.
+        std::ifstream probe(t->path());
+        std::string first;
+        if (!probe || !std::getline(probe, first) || probe.eof()) {
+            t->create();
+            continue;
+        }
         if (t->repair()) std::fprintf(stderr, "sweep: %s: removed a torn last line\n", t->path().c_str());
+    }
     for (const CsvRow &r : summary_.read()) done_.insert(key_of(r));
     for (const CsvTable *t : {&timings_, &errors_})
         for (const CsvRow &r : t->read()) present_.insert(key_of(r));

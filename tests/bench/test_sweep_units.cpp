@@ -144,7 +144,9 @@ TEST(Sweep, AFailingSceneWritesErrorRowsAndTheSweepGoesOn) {
     EXPECT_EQ(good, 2);
     EXPECT_EQ(failed, 2);
     for (auto &r : e.rows)
-        if (r.at("scene") == "bad") EXPECT_NE(r.at("error"), "");
+        if (r.at("scene") == "bad") {
+            EXPECT_NE(r.at("error"), "");
+        }
 }
 
 TEST(Sweep, EachLavapipeThreadCountRunsInItsOwnProcess) {
