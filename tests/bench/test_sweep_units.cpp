@@ -165,3 +165,28 @@ TEST(Sweep, EachLavapipeThreadCountRunsInItsOwnProcess) {
 }
 
 } // namespace
+
+namespace {
+
+// A kill after a cell's timings and errors were appended but before its summary row: the
+// resumed run must drop the orphan rows and write the cell once.
+TEST(SweepResume, AnUnfinishedCellIsRunAgainWithoutDuplicates) {
+    std::string cfg = write_file("partial.toml", config(""));
+    std::string out = fresh_dir("partial");
+    ASSERT_EQ(shadebench("sweep --config " + cfg + " --out " + out), 0);
+    sbt::Table before = sbt::read_table(out + "/summary.csv");
+    ASSERT_EQ(before.rows.size(), 2u);
+    std::string text = slurp(out + "/summary.csv");
+    text.erase(text.rfind('\n', text.size() - 2) + 1); // drop the last cell's summary row
+    std::ofstream(out + "/summary.csv", std::ios::trunc) << text;
+    std::string err;
+    ASSERT_EQ(shadebench("sweep --config " + cfg + " --out " + out + " --resume", &err), 0) << err;
+    EXPECT_NE(err.find("[1/1]"), std::string::npos) << "exactly one cell re-run: " << err;
+    sbt::Table s = sbt::read_table(out + "/summary.csv"), t = sbt::read_table(out + "/timings.csv"),
+               e = sbt::read_table(out + "/errors.csv");
+    EXPECT_EQ(s.rows.size(), 2u);
+    EXPECT_EQ(t.rows.size(), 2u * 3u); // (warmup 1 + frames 2) per cell
+    EXPECT_EQ(e.rows.size(), 2u * 2u); // each cell: ea-direct and phong-f64 (no exact: not analytic)
+}
+
+} // namespace
