@@ -357,14 +357,17 @@ static void ea_row_setup(const tri_setup *t, ea_tri *et, int j, ea_row *r) {
     r->skip_edges = et->lng.sl.skip || se->sl.skip;
 }
 
-static void row_ea(const sb_raster_job *job, const tri_setup *t, ea_tri *et, int j, int i0,
-                   int i1, row_out *o) {
-    sb_span_out so;
-    span_out(t, j, i0, i1, o, &so);
+/* Queues the row's EA span; the kernel runs up to SB_EA_BATCH of them at once. */
+static void row_ea(const tri_setup *t, ea_tri *et, int j, int i0, int i1, row_out *o,
+                   sb_ea_row *batch) {
+    span_out(t, j, i0, i1, o, &batch->o);
     ea_row r;
     ea_row_setup(t, et, j, &r);
-    if (r.skip_edges) so.bits |= SB_SKIP_NEAR_OPPOSITE;
-    job->kernels->ea(&job->light, r.nl, r.nr, r.xl, r.xr, &so);
+    if (r.skip_edges) batch->o.bits |= SB_SKIP_NEAR_OPPOSITE;
+    memcpy(batch->a, r.nl, sizeof batch->a);
+    memcpy(batch->b, r.nr, sizeof batch->b);
+    batch->xl = r.xl;
+    batch->xr = r.xr;
 }
 
 void sb_soft_ea_span(const sb_scene *scene, const float nl[3], const float nr[3], double xl,
@@ -372,8 +375,9 @@ void sb_soft_ea_span(const sb_scene *scene, const float nl[3], const float nr[3]
     sb_light_f lt;
     sb_light_setup(scene, &lt);
     for (int i = i0; i < i1; ++i) depth[i] = 1.0f;
-    sb_span_out so = {depth, shade, normals, NULL, i0, i1, 0.5f, 0.0f, 0};
-    sb_span_kernels_get()->ea(&lt, nl, nr, xl, xr, &so);
+    sb_ea_row r = {{nl[0], nl[1], nl[2]}, {nr[0], nr[1], nr[2]}, xl, xr,
+                   {depth, shade, normals, NULL, i0, i1, 0.5f, 0.0f, 0}};
+    sb_span_kernels_get()->ea(&lt, &r, 1);
 }
 
 /* ea-direct: seed eq. (4) evaluated per pixel in double, edges and span (SPEC §3). */
@@ -464,6 +468,8 @@ static void raster_triangle(const sb_raster_job *job, const sb_tri *tri, int ind
     }
     int jm = (int)ceil_div((int64_t)v[1]->Y - 128, 256); /* rows below use V1->V2 */
     edge_x el, er;
+    sb_ea_row batch[SB_EA_BATCH];
+    int nbatch = 0;
     int j = (int)jb;
     while (j < je) {
         /* Jump to this thread's next block. */
@@ -504,10 +510,20 @@ static void raster_triangle(const sb_raster_job *job, const sb_tri *tri, int ind
                 case SB_INTERP_GOURAUD: row_gouraud(job, &t, j, (int)i0, (int)i1, &o); break;
                 case SB_INTERP_PHONG: row_phong(job, &t, j, (int)i0, (int)i1, &o); break;
                 case SB_INTERP_PHONG_F64: row_phong_f64(job, &t, j, (int)i0, (int)i1, &o); break;
-                case SB_INTERP_EA: row_ea(job, &t, &et, j, (int)i0, (int)i1, &o); break;
+                case SB_INTERP_EA:
+                    row_ea(&t, &et, j, (int)i0, (int)i1, &o, &batch[nbatch]);
+                    if (++nbatch == SB_EA_BATCH) {
+                        job->kernels->ea(&job->light, batch, nbatch);
+                        nbatch = 0;
+                    }
+                    break;
                 case SB_INTERP_EA_DIRECT: row_ea_direct(job, &t, &et, j, (int)i0, (int)i1, &o); break;
                 default: break;
                 }
+            }
+            if (nbatch) { /* the segment's last EA spans */
+                job->kernels->ea(&job->light, batch, nbatch);
+                nbatch = 0;
             }
             if (j >= block_end) break;
             seg_end = block_end;

@@ -41,14 +41,22 @@ typedef struct sb_phong_span {
     const void *nearest_ctx;
 } sb_phong_span;
 
+/* One EA span: the edge normals a (left) and b (right) at x = xl, xr. */
+typedef struct sb_ea_row {
+    float a[3], b[3];
+    double xl, xr;
+    sb_span_out o;
+} sb_ea_row;
+#define SB_EA_BATCH 8
+
 typedef struct sb_span_kernels {
     const char *name;
     void (*bare)(const sb_span_out *o);
     void (*gouraud)(const sb_span_out *o, const sb_gouraud_span *g);
     void (*phong)(const sb_light_f *lt, const sb_span_out *o, const sb_phong_span *p);
-    /* ea: shade(slerp(a, b, s)), s = (x - xl)/(xr - xl) at pixel centres (SPEC §3). */
-    void (*ea)(const sb_light_f *lt, const float a[3], const float b[3], double xl, double xr,
-               const sb_span_out *o);
+    /* ea: shade(slerp(a, b, s)), s = (x - xl)/(xr - xl) at pixel centres (SPEC §3), for
+     * 1 <= count <= SB_EA_BATCH spans; each span's result does not depend on the others. */
+    void (*ea)(const sb_light_f *lt, const sb_ea_row *rows, int count);
 } sb_span_kernels;
 
 extern const sb_span_kernels sb_span_kernels_avx2;

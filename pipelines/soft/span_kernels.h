@@ -62,6 +62,32 @@ static inline void vquadrant(vf q, vf sr, vf cr, vf *s, vf *c) {
     *s = _mm256_xor_ps(s1, sgn_s);
     *c = _mm256_xor_ps(c1, sgn_c);
 }
+static inline vf vdiv(vf a, vf b) { return _mm256_div_ps(a, b); }
+static inline vf vsqrt(vf a) { return _mm256_sqrt_ps(a); }
+static inline vm vor(vm a, vm b) { return _mm256_or_ps(a, b); }
+/* r[i][j] <- r[j][i] */
+static inline void vtranspose8(vf *r) {
+    __m256 t0 = _mm256_unpacklo_ps(r[0], r[1]), t1 = _mm256_unpackhi_ps(r[0], r[1]);
+    __m256 t2 = _mm256_unpacklo_ps(r[2], r[3]), t3 = _mm256_unpackhi_ps(r[2], r[3]);
+    __m256 t4 = _mm256_unpacklo_ps(r[4], r[5]), t5 = _mm256_unpackhi_ps(r[4], r[5]);
+    __m256 t6 = _mm256_unpacklo_ps(r[6], r[7]), t7 = _mm256_unpackhi_ps(r[6], r[7]);
+    __m256 u0 = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(1, 0, 1, 0));
+    __m256 u1 = _mm256_shuffle_ps(t0, t2, _MM_SHUFFLE(3, 2, 3, 2));
+    __m256 u2 = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(1, 0, 1, 0));
+    __m256 u3 = _mm256_shuffle_ps(t1, t3, _MM_SHUFFLE(3, 2, 3, 2));
+    __m256 u4 = _mm256_shuffle_ps(t4, t6, _MM_SHUFFLE(1, 0, 1, 0));
+    __m256 u5 = _mm256_shuffle_ps(t4, t6, _MM_SHUFFLE(3, 2, 3, 2));
+    __m256 u6 = _mm256_shuffle_ps(t5, t7, _MM_SHUFFLE(1, 0, 1, 0));
+    __m256 u7 = _mm256_shuffle_ps(t5, t7, _MM_SHUFFLE(3, 2, 3, 2));
+    r[0] = _mm256_permute2f128_ps(u0, u4, 0x20);
+    r[1] = _mm256_permute2f128_ps(u1, u5, 0x20);
+    r[2] = _mm256_permute2f128_ps(u2, u6, 0x20);
+    r[3] = _mm256_permute2f128_ps(u3, u7, 0x20);
+    r[4] = _mm256_permute2f128_ps(u0, u4, 0x31);
+    r[5] = _mm256_permute2f128_ps(u1, u5, 0x31);
+    r[6] = _mm256_permute2f128_ps(u2, u6, 0x31);
+    r[7] = _mm256_permute2f128_ps(u3, u7, 0x31);
+}
 /* lanes 4..7 from b, 0..3 from a */
 static inline vf vhigh_from(vf a, vf b) { return _mm256_blend_ps(a, b, 0xF0); }
 static inline vf vbcast_lane(vf v, int l) { return _mm256_permutevar8x32_ps(v, _mm256_set1_epi32(l)); }
@@ -102,6 +128,17 @@ static inline void vquadrant(vf q, vf sr, vf cr, vf *s, vf *c) {
         s->v[l] = (qi & 2) ? -s1 : s1;
         c->v[l] = ((qi + 1) & 2) ? -c1 : c1;
     }
+}
+static inline vf vdiv(vf a, vf b) { vf r; SB_LANES(r.v[l_] = a.v[l_] / b.v[l_]); return r; }
+static inline vf vsqrt(vf a) { vf r; SB_LANES(r.v[l_] = sqrtf(a.v[l_])); return r; }
+static inline vm vor(vm a, vm b) { vm r; SB_LANES(r.v[l_] = a.v[l_] | b.v[l_]); return r; }
+static inline void vtranspose8(vf *r) {
+    for (int i = 0; i < 8; ++i)
+        for (int j = i + 1; j < 8; ++j) {
+            float t = r[i].v[j];
+            r[i].v[j] = r[j].v[i];
+            r[j].v[i] = t;
+        }
 }
 static inline vf vhigh_from(vf a, vf b) { vf r; SB_LANES(r.v[l_] = l_ < 4 ? a.v[l_] : b.v[l_]); return r; }
 static inline vf vbcast_lane(vf v, int l) { return vset1(v.v[l]); }
@@ -361,31 +398,6 @@ typedef struct ea_steps {
     vf kap, eh, s8, c64, s64; /* eh = kappa/2 = 1 - cos(8w) */
 } ea_steps;
 
-/* The lanes' phases at pixel i0 (cos, sin of theta s_j) and, in the same evaluation,
- * sin and cos of 4w and 64w: lanes 0..3 take theta s_0..3, lanes 4 and 5 take 4w and
- * 64w, and lanes 4..7 of the phase are lanes 0..3 turned by 4w. */
-static inline void ea_start(const ea_setup *es, int p, int n, vf *cph, vf *sph, ea_steps *st) {
-    vf th = vset1(es->theta);
-    vf ph = vmul(th, ea_lane_s(es, p));
-    if (n <= 8) {
-        vsincos(ph, sph, cph);
-        return;
-    }
-    vf w = vset1((float)(es->theta * es->inv_w));
-    vf s, c;
-    vsincos(vhigh_from(ph, vmul(w, vsetr8(0, 0, 0, 0, 4, 64, 0, 0))), &s, &c);
-    vf s4 = vbcast_lane(s, 4), c4 = vbcast_lane(c, 4);
-    st->c64 = vbcast_lane(c, 5);
-    st->s64 = vbcast_lane(s, 5);
-    vf sl = vdup_low4(s), cl = vdup_low4(c); /* (c + i s) (c4 + i s4) */
-    *cph = vhigh_from(c, vfnma(sl, s4, vmul(cl, c4)));
-    *sph = vhigh_from(s, vfma(cl, s4, vmul(sl, c4)));
-    vf s4s4 = vmul(s4, s4);
-    st->kap = vmul(vset1(4.0f), s4s4);
-    st->eh = vmul(vset1(2.0f), s4s4);
-    st->s8 = vmul(vset1(2.0f), vmul(s4, c4));
-}
-
 /* Lane state of one channel P cos + Q sin: d = f(phi), e = f(phi + 8w) - f(phi), with
  * cos(8w) - 1 = -kappa/2 so that nothing cancels. */
 #define EA_SEED(d, e, P, Q, cph, sph, ec, esn) \
@@ -396,7 +408,8 @@ static inline void ea_start(const ea_setup *es, int p, int n, vf *cph, vf *sph, 
 
 static inline __attribute__((always_inline)) void ea_loop(const sb_light_f *lt,
                                                           const sb_span_out *o,
-                                                          const ea_setup *es, const int kd,
+                                                          const ea_setup *es, vf cph, vf sph,
+                                                          const ea_steps *stp, const int kd,
                                                           const int ks) {
     int n = o->i1 - o->i0;
     vf P0 = vset1(es->P[0]), Q0 = vset1(es->Q[0]), P1 = vset1(es->P[1]), Q1 = vset1(es->Q[1]);
@@ -420,9 +433,7 @@ static inline __attribute__((always_inline)) void ea_loop(const sb_light_f *lt,
         }
         return;
     }
-    vf cph, sph;
-    ea_steps st = {vset1(0.0f), vset1(0.0f), vset1(0.0f), vset1(1.0f), vset1(0.0f)};
-    ea_start(es, o->i0, n, &cph, &sph, &st);
+    ea_steps st = *stp;
     for (int a = 0, c = 0; c < n; ++a) {
         if (a > 0) { /* the next anchor: renew, or turn the phases by 64 w */
             if (a % SB_EA_SPAN_RENEW == 0) {
@@ -457,8 +468,8 @@ static inline __attribute__((always_inline)) void ea_loop(const sb_light_f *lt,
 
 /* The same recurrence for every channel, with the normals and the skip mask (not the
  * timed path; the values are those of ea_loop, channel by channel). */
-static void ea_loop_slow(const sb_light_f *lt, const sb_span_out *o, ea_setup *es,
-                         const float a[3], const float b[3]) {
+static void ea_loop_slow(const sb_light_f *lt, const sb_span_out *o, ea_setup *es, vf cph,
+                         vf sph, const ea_steps *stp, const float a[3], const float b[3]) {
     int n = o->i1 - o->i0;
     for (int q = 0; q < 3; ++q) {
         es->P[2 + q] = a[q];
@@ -471,10 +482,9 @@ static void ea_loop_slow(const sb_light_f *lt, const sb_span_out *o, ea_setup *e
         d[ch] = e[ch] = vset1(0.0f);
     }
     vf z0 = vset1(o->z0), dz = vset1(o->dz), k = viota(), eight = vset1(8.0f);
-    vf cph, sph, lin = vset1(8.0f * (float)es->inv_w);
+    vf lin = vset1(8.0f * (float)es->inv_w);
     shade_c sc = shade_setup(lt);
-    ea_steps st = {vset1(0.0f), vset1(0.0f), vset1(0.0f), vset1(1.0f), vset1(0.0f)};
-    if (!es->lerp) ea_start(es, o->i0, n, &cph, &sph, &st);
+    ea_steps st = *stp;
     for (int a = 0, c = 0; c < n; ++a) {
         if (es->lerp) {
             vf s = ea_lane_s(es, o->i0 + c);
@@ -508,61 +518,143 @@ static void ea_loop_slow(const sb_light_f *lt, const sb_span_out *o, ea_setup *e
     }
 }
 
-static void k_ea(const sb_light_f *lt, const float a[3], const float b[3], double xl, double xr,
-                 const sb_span_out *o0) {
-    sb_span_out o = *o0;
-    float u2 = 0.0f, v2 = 0.0f;
-    for (int q = 0; q < 3; ++q) {
-        u2 += (a[q] - b[q]) * (a[q] - b[q]);
-        v2 += (a[q] + b[q]) * (a[q] + b[q]);
-    }
-    float y = sqrtf(u2), x = sqrtf(v2);
-    float theta = (y > 0.0f || x > 0.0f) ? 2.0f * atan2_pos(y, x) : 0.0f;
-    if (theta > (float)SB_THETA_SKIP) o.bits |= SB_SKIP_NEAR_OPPOSITE;
-    float dl[2] = {a[0] * lt->l[0] + a[1] * lt->l[1] + a[2] * lt->l[2],
-                   a[0] * lt->h[0] + a[1] * lt->h[1] + a[2] * lt->h[2]};
-    float dr[2] = {b[0] * lt->l[0] + b[1] * lt->l[1] + b[2] * lt->l[2],
-                   b[0] * lt->h[0] + b[1] * lt->h[1] + b[2] * lt->h[2]};
-    double wd = xr - xl, inv_w = wd > 0.0 ? 1.0 / wd : 0.0;
-    if (theta > (float)SB_THETA_DEFINED) {
-        /* Project rule beyond pi - 1e-3: the nearest endpoint, a for s < 1/2. */
-        float shl = sb_shade_terms(lt, dl[0], dl[1]), shr = sb_shade_terms(lt, dr[0], dr[1]);
-        for (int i = o.i0; i < o.i1; i += 8) {
-            float sh[8], zz[8], nn[3][8];
-            int m = o.i1 - i < 8 ? o.i1 - i : 8;
-            for (int l = 0; l < 8; ++l) {
-                int left = (i + l + 0.5 - xl) * inv_w < 0.5;
-                sh[l] = left ? shl : shr;
-                zz[l] = o.z0 + (float)(i + l - o.i0) * o.dz;
-                for (int q = 0; q < 3; ++q) nn[q][l] = left ? a[q] : b[q];
-            }
-            vf nrm[3] = {vload(nn[0]), vload(nn[1]), vload(nn[2])};
-            put_slow(&o, i, m, vload(zz), vload(sh), nrm, 0);
-        }
-        return;
-    }
-    ea_setup es;
-    es.theta = theta;
-    es.lerp = theta < SB_EA_LERP_THETA;
-    es.xl = xl;
-    es.inv_w = inv_w;
-    float cth = 1.0f, inv_sth = 0.0f;
-    if (!es.lerp) {
-        cth = (v2 - u2) / (v2 + u2);          /* cos(2h), tan h = y/x */
-        inv_sth = (v2 + u2) / (2.0f * x * y); /* 1/sin(2h) */
-    }
-    es.cth = cth;
-    es.inv_sth = inv_sth;
-    for (int ch = 0; ch < 2; ++ch) {
-        es.P[ch] = dl[ch];
-        es.Q[ch] = es.lerp ? dr[ch] - dl[ch] : (dr[ch] - cth * dl[ch]) * inv_sth;
-    }
-    int kd = lt->use_kd, ks = lt->use_ks;
-    if (SB_SLOW(&o)) ea_loop_slow(lt, &o, &es, a, b);
-    else if (kd && !ks) ea_loop(lt, &o, &es, 1, 0);
-    else if (!kd && ks) ea_loop(lt, &o, &es, 0, 1);
-    else if (kd && ks) ea_loop(lt, &o, &es, 1, 1);
-    else ea_loop(lt, &o, &es, 0, 0);
+/* atan2(y, x) per lane for y, x >= 0, as atan2_pos. */
+static inline vf vatan2_pos(vf y, vf x) {
+    vm swap = vlt(x, y);
+    vf t = vdiv(vsel(swap, x, y), vsel(swap, y, x));
+    vm big = vlt(vset1(0.41421356f), t);
+    t = vsel(big, vdiv(vsub(t, vset1(1.0f)), vadd(t, vset1(1.0f))), t);
+    vf z = vmul(t, t);
+    vf p = vfma(vfma(vfma(vset1(8.05374449538e-2f), z, vset1(-1.38776856032e-1f)), z,
+                     vset1(1.99777106478e-1f)), z, vset1(-3.33329491539e-1f));
+    p = vfma(vmul(p, z), t, t);
+    vf r = vadd(vsel(big, vset1(0.78539816339744831f), vset1(0.0f)), p);
+    return vsel(swap, vsub(vset1(1.57079632679489662f), r), r);
 }
 
-const sb_span_kernels SB_KERNELS = {SB_KERNEL_NAME, k_bare, k_gouraud, k_phong, k_ea};
+/* (c + i s) (c2 + i s2) */
+static inline void vcmul(vf c, vf s, vf c2, vf s2, vf *co, vf *so) {
+    vf cr = vfnma(s, s2, vmul(c, c2));
+    *so = vfma(c, s2, vmul(s, c2));
+    *co = cr;
+}
+
+static inline vf vdot3(vf ax, vf ay, vf az, const float v[3]) {
+    return vfma(az, vset1(v[2]), vfma(ay, vset1(v[1]), vmul(ax, vset1(v[0]))));
+}
+
+/* Up to 8 spans (rows) at once: the per-span setup runs with one row per lane, so its
+ * divisions, atan2 and sincos cost an eighth each (the setup is what EA pays per
+ * scanline, issue 8). Each lane's arithmetic is its own, so a span's values do not
+ * depend on which rows share its batch. Then each row's lanes (pixels) are seeded:
+ * phase phi0 + j w for j = 0..7 as (cos phi0, sin phi0) turned by w, 2w, 4w and their
+ * products, transposed from row-lanes to pixel-lanes. */
+static void k_ea_rows(const sb_light_f *lt, const sb_ea_row *rows, int count) {
+    float A[6][8], s0[8], iw[8];
+    double inv_w[8];
+    for (int r = 0; r < 8; ++r) {
+        const sb_ea_row *R = &rows[r < count ? r : 0];
+        for (int q = 0; q < 3; ++q) {
+            A[q][r] = R->a[q];
+            A[3 + q][r] = R->b[q];
+        }
+        double wd = R->xr - R->xl;
+        inv_w[r] = wd > 0.0 ? 1.0 / wd : 0.0;
+        double v = (R->o.i0 + 0.5 - R->xl) * inv_w[r];
+        s0[r] = (float)(v < 0.0 ? 0.0 : v > 1.0 ? 1.0 : v);
+        iw[r] = (float)inv_w[r];
+    }
+    vf ax = vload(A[0]), ay = vload(A[1]), az = vload(A[2]);
+    vf bx = vload(A[3]), by = vload(A[4]), bz = vload(A[5]);
+    vf dx = vsub(ax, bx), dy = vsub(ay, by), dzv = vsub(az, bz);
+    vf sx = vadd(ax, bx), sy = vadd(ay, by), sz = vadd(az, bz);
+    vf u2 = vfma(dzv, dzv, vfma(dy, dy, vmul(dx, dx)));
+    vf v2 = vfma(sz, sz, vfma(sy, sy, vmul(sx, sx)));
+    vf y = vsqrt(u2), x = vsqrt(v2), zero = vset1(0.0f);
+    vm some = vor(vlt(zero, y), vlt(zero, x));
+    vf theta = vsel(some, vmul(vset1(2.0f), vatan2_pos(y, x)), zero);
+    vf dl0 = vdot3(ax, ay, az, lt->l), dl1 = vdot3(ax, ay, az, lt->h);
+    vf dr0 = vdot3(bx, by, bz, lt->l), dr1 = vdot3(bx, by, bz, lt->h);
+    vm lerp = vlt(theta, vset1(SB_EA_LERP_THETA));
+    vf sum = vadd(v2, u2);
+    vf cth = vsel(lerp, vset1(1.0f), vdiv(vsub(v2, u2), sum));                       /* cos(2h), tan h = y/x */
+    vf inv_sth = vsel(lerp, zero, vdiv(sum, vmul(vset1(2.0f), vmul(x, y))));        /* 1/sin(2h) */
+    vf Q0 = vsel(lerp, vsub(dr0, dl0), vmul(vfnma(cth, dl0, dr0), inv_sth));
+    vf Q1 = vsel(lerp, vsub(dr1, dl1), vmul(vfnma(cth, dl1, dr1), inv_sth));
+    vf w = vmul(theta, vload(iw));
+    vf c0, sn0, c1, s1, c2, s2, c4, s4, c64, s64;
+    vsincos(vmul(theta, vload(s0)), &sn0, &c0);
+    vsincos(w, &s1, &c1);
+    vsincos(vmul(vset1(2.0f), w), &s2, &c2);
+    vsincos(vmul(vset1(4.0f), w), &s4, &c4);
+    vsincos(vmul(vset1(64.0f), w), &s64, &c64);
+    vf C[8], S[8];
+    C[0] = c0;
+    S[0] = sn0;
+    vcmul(c0, sn0, c1, s1, &C[1], &S[1]);
+    vcmul(c0, sn0, c2, s2, &C[2], &S[2]);
+    vcmul(C[1], S[1], c2, s2, &C[3], &S[3]);
+    for (int j = 0; j < 4; ++j) vcmul(C[j], S[j], c4, s4, &C[4 + j], &S[4 + j]);
+    vtranspose8(C);
+    vtranspose8(S);
+    float f_theta[8], f_P0[8], f_P1[8], f_Q0[8], f_Q1[8], f_cth[8], f_isth[8];
+    float f_kap[8], f_eh[8], f_s8[8], f_c64[8], f_s64[8];
+    vstore(f_theta, theta);
+    vstore(f_P0, dl0);
+    vstore(f_P1, dl1);
+    vstore(f_Q0, Q0);
+    vstore(f_Q1, Q1);
+    vstore(f_cth, cth);
+    vstore(f_isth, inv_sth);
+    vf s4s4 = vmul(s4, s4);
+    vstore(f_kap, vmul(vset1(4.0f), s4s4)); /* 4 sin^2(4w) = 2 - 2 cos(8w), kept precise */
+    vstore(f_eh, vmul(vset1(2.0f), s4s4));  /* 1 - cos(8w) */
+    vstore(f_s8, vmul(vset1(2.0f), vmul(s4, c4)));
+    vstore(f_c64, c64);
+    vstore(f_s64, s64);
+    int kd = lt->use_kd, ks = lt->use_ks;
+    for (int r = 0; r < count; ++r) {
+        const sb_ea_row *R = &rows[r];
+        sb_span_out o = R->o;
+        float th = f_theta[r];
+        if (th > (float)SB_THETA_SKIP) o.bits |= SB_SKIP_NEAR_OPPOSITE;
+        if (th > (float)SB_THETA_DEFINED) {
+            /* Project rule beyond pi - 1e-3: the nearest endpoint, a for s < 1/2. */
+            float shl = sb_shade_terms(lt, f_P0[r], f_P1[r]);
+            float shr = sb_shade_terms(lt, R->b[0] * lt->l[0] + R->b[1] * lt->l[1] + R->b[2] * lt->l[2],
+                                       R->b[0] * lt->h[0] + R->b[1] * lt->h[1] + R->b[2] * lt->h[2]);
+            for (int i = o.i0; i < o.i1; i += 8) {
+                float sh[8], zz[8], nn[3][8];
+                int m = o.i1 - i < 8 ? o.i1 - i : 8;
+                for (int l = 0; l < 8; ++l) {
+                    int left = (i + l + 0.5 - R->xl) * inv_w[r] < 0.5;
+                    sh[l] = left ? shl : shr;
+                    zz[l] = o.z0 + (float)(i + l - o.i0) * o.dz;
+                    for (int q = 0; q < 3; ++q) nn[q][l] = left ? R->a[q] : R->b[q];
+                }
+                vf nrm[3] = {vload(nn[0]), vload(nn[1]), vload(nn[2])};
+                put_slow(&o, i, m, vload(zz), vload(sh), nrm, 0);
+            }
+            continue;
+        }
+        ea_setup es;
+        es.theta = th;
+        es.lerp = th < SB_EA_LERP_THETA;
+        es.xl = R->xl;
+        es.inv_w = inv_w[r];
+        es.cth = f_cth[r];
+        es.inv_sth = f_isth[r];
+        es.P[0] = f_P0[r];
+        es.P[1] = f_P1[r];
+        es.Q[0] = f_Q0[r];
+        es.Q[1] = f_Q1[r];
+        ea_steps st = {vset1(f_kap[r]), vset1(f_eh[r]), vset1(f_s8[r]), vset1(f_c64[r]), vset1(f_s64[r])};
+        if (SB_SLOW(&o)) ea_loop_slow(lt, &o, &es, C[r], S[r], &st, R->a, R->b);
+        else if (kd && !ks) ea_loop(lt, &o, &es, C[r], S[r], &st, 1, 0);
+        else if (!kd && ks) ea_loop(lt, &o, &es, C[r], S[r], &st, 0, 1);
+        else if (kd && ks) ea_loop(lt, &o, &es, C[r], S[r], &st, 1, 1);
+        else ea_loop(lt, &o, &es, C[r], S[r], &st, 0, 0);
+    }
+}
+
+const sb_span_kernels SB_KERNELS = {SB_KERNEL_NAME, k_bare, k_gouraud, k_phong, k_ea_rows};

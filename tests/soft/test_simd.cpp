@@ -1,5 +1,6 @@
 // The fast soft path (issue 8): both span-kernel builds against the float64 definitions
 // on long spans, the dispatch, and the image's independence of the thread count.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -59,8 +60,9 @@ double ea_span_error(const sb_span_kernels *k, const sb_scene &sc, double theta,
     sb_light_setup(&sc, &lt);
     std::vector<float> shade(width), depth(width, 1.0f);
     double xl = 0.25, xr = width - 0.25;
-    sb_span_out o = {depth.data(), shade.data(), nullptr, nullptr, 0, width, 0.5f, 0.0f, 0};
-    k->ea(&lt, af, bf, xl, xr, &o);
+    sb_ea_row row = {{af[0], af[1], af[2]}, {bf[0], bf[1], bf[2]}, xl, xr,
+                     {depth.data(), shade.data(), nullptr, nullptr, 0, width, 0.5f, 0.0f, 0}};
+    k->ea(&lt, &row, 1);
     double worst = 0;
     for (int i = 0; i < width; ++i) {
         double n[3];
@@ -104,13 +106,48 @@ TEST(Simd, EaKernelsWriteOnlyTheirSpanAndTestDepth) {
         float a[3] = {0, 0.6f, 0.8f}, b[3] = {0.8f, 0.6f, 0};
         std::vector<float> shade(40, -7.0f), depth(40, 1.0f);
         depth[10] = 0.25f; // nearer than the span: keeps its value
-        sb_span_out o = {depth.data(), shade.data(), nullptr, nullptr, 3, 21, 0.5f, 0.0f, 0};
-        k->ea(&lt, a, b, 3.0, 21.0, &o);
+        sb_ea_row row = {{a[0], a[1], a[2]}, {b[0], b[1], b[2]}, 3.0, 21.0,
+                         {depth.data(), shade.data(), nullptr, nullptr, 3, 21, 0.5f, 0.0f, 0}};
+        k->ea(&lt, &row, 1);
         for (int i = 0; i < 40; ++i) {
             bool inside = i >= 3 && i < 21 && i != 10;
             EXPECT_EQ(shade[i] != -7.0f, inside) << k->name << " pixel " << i;
         }
         EXPECT_EQ(depth[10], 0.25f);
+    }
+}
+
+TEST(Simd, EaSpanDoesNotDependOnTheSpansBatchedWithIt) {
+    // The kernel sets up 8 spans at once, one per lane; each span's pixels must be the
+    // same bits whether it runs alone or in any batch (thread-count independence).
+    sb_scene sc = light_scene(0.8, 0.4, 16.0);
+    sb_light_f lt;
+    sb_light_setup(&sc, &lt);
+    const int W = 300;
+    for (const sb_span_kernels *k : kKernels) {
+        if (!runnable(k)) continue;
+        std::vector<float> alone(8 * W, 0.0f), batched(8 * W, 0.0f), depth(8 * W, 1.0f);
+        sb_ea_row rows[8];
+        for (int r = 0; r < 8; ++r) {
+            double a[3], b[3];
+            endpoints(0.3 * r + 1e-7, a, b);
+            for (int q = 0; q < 3; ++q) {
+                rows[r].a[q] = float(a[q]);
+                rows[r].b[q] = float(b[q]);
+            }
+            rows[r].xl = 2.0 + r;
+            rows[r].xr = 2.0 + r + 37.0 * (r + 1);
+            int i1 = std::min(W, int(rows[r].xr));
+            rows[r].o = {depth.data() + r * W, batched.data() + r * W, nullptr, nullptr, 2 + r, i1, 0.5f, 0.0f, 0};
+        }
+        k->ea(&lt, rows, 8);
+        std::fill(depth.begin(), depth.end(), 1.0f);
+        for (int r = 0; r < 8; ++r) {
+            sb_ea_row one = rows[r];
+            one.o.shade = alone.data() + r * W;
+            k->ea(&lt, &one, 1);
+        }
+        EXPECT_EQ(std::memcmp(alone.data(), batched.data(), alone.size() * sizeof(float)), 0) << k->name;
     }
 }
 
