@@ -175,7 +175,7 @@ def load_run(run_dir: Path, need_timings: bool = True) -> Run:
 # Checks
 
 
-PASS, FAIL, NOTE, SKIP = "pass", "FAIL", "note", "skip"
+PASS, FAIL, NOTE, SKIP, INFO = "pass", "FAIL", "note", "skip", "info"
 
 
 @dataclass
@@ -244,36 +244,69 @@ def check_accuracy(base: Run, cur: Run, tolerances: dict[str, dict[str, float]])
     return checks
 
 
-def ratio_table(summary: pd.DataFrame, backend: str, num: str, den: str) -> dict[tuple, float]:
-    """ms_median(num) / ms_median(den) per group of cells differing only in interp."""
+def ratio_table(summary: pd.DataFrame, backend: str, num: str, den: str,
+                stat: str = "ms_min") -> dict[tuple, float]:
+    """stat(num) / stat(den) per group of cells differing only in interp. The default is
+    the fastest timed frame: interference from other work only ever slows a frame down,
+    so the minimum is the steadiest estimate of a cell's own cost."""
     ok = summary[(summary["error"] == "") & (summary["backend"] == backend)]
     group = [c for c in CELL_COLS if c != "interp"]
-    n = ok[ok["interp"] == num].set_index(group)["ms_median"]
-    d = ok[ok["interp"] == den].set_index(group)["ms_median"]
+    n = ok[ok["interp"] == num].set_index(group)[stat]
+    d = ok[ok["interp"] == den].set_index(group)[stat]
     both = n.index.intersection(d.index)
     return {k: float(n[k] / d[k]) for k in both}
 
 
 def check_ratios(base: Run, cur: Run, ratios: list[dict[str, Any]]) -> list[Check]:
+    """One verdict per ratio: the geometric mean, over the groups of cells whose
+    denominator takes at least min_ms in both runs, of current/baseline ratio. Per-group
+    ratios of sub-millisecond cells are timer and scheduler noise (a rerun of the quick
+    sweep moves single groups by 2x); their geometric mean moves by a few percent, while
+    a genuinely slower method (ea-direct for ea) moves it by 2x or more. Each group is
+    also printed, as an `info` row that is not judged."""
     checks: list[Check] = []
     group = [c for c in CELL_COLS if c != "interp"]
     for spec in ratios:
         label = spec.get("name") or f"{spec['backend']} {spec['num']}/{spec['den']}"
-        rb = ratio_table(base.summary, spec["backend"], spec["num"], spec["den"])
-        rc = ratio_table(cur.summary, spec["backend"], spec["num"], spec["den"])
+        stat = spec.get("stat", "ms_min")
+        rb = ratio_table(base.summary, spec["backend"], spec["num"], spec["den"], stat)
+        rc = ratio_table(cur.summary, spec["backend"], spec["num"], spec["den"], stat)
+        db = den_ms(base.summary, spec["backend"], spec["den"], stat)
+        dc = den_ms(cur.summary, spec["backend"], spec["den"], stat)
+        min_ms = float(spec.get("min_ms", 0.0))
         limit = 1.0 + float(spec["max_increase"])
+        logs: list[float] = []
         for k in sorted(rb.keys()):
             row = dict(zip(group, k), interp=f"{spec['num']}:{spec['den']}")
             subject = cell_label(row, CELL_COLS)
             if k not in rc:
                 checks.append(Check(f"ratio {label}", subject, "no ratio (cell missing or "
-                                    "failed)", f"<= x{limit:.3g} of baseline", SKIP))
+                                    "failed)", "-", SKIP))
                 continue
             rel = rc[k] / rb[k]
+            judged = db.get(k, 0.0) >= min_ms and dc.get(k, 0.0) >= min_ms
+            if judged:
+                logs.append(math.log(rel))
             checks.append(Check(f"ratio {label}", subject,
                                 f"{rc[k]:.3f} (baseline {rb[k]:.3f}, x{rel:.3f})",
-                                f"<= x{limit:.3g} of baseline", PASS if rel <= limit else FAIL))
+                                "in the mean" if judged else f"{spec['den']} < {min_ms:g} ms",
+                                INFO))
+        if not logs:
+            checks.append(Check(f"ratio {label}", "geomean", f"no group with {spec['den']} "
+                                f">= {min_ms:g} ms", f"<= x{limit:.3g} of baseline", SKIP))
+            continue
+        gm = math.exp(sum(logs) / len(logs))
+        checks.append(Check(f"ratio {label}", f"geomean over {len(logs)} groups",
+                            f"x{gm:.3f} of baseline", f"<= x{limit:.3g}",
+                            PASS if gm <= limit else FAIL))
     return checks
+
+
+def den_ms(summary: pd.DataFrame, backend: str, den: str, stat: str) -> dict[tuple, float]:
+    ok = summary[(summary["error"] == "") & (summary["backend"] == backend)]
+    group = [c for c in CELL_COLS if c != "interp"]
+    d = ok[ok["interp"] == den].set_index(group)[stat]
+    return {k: float(v) for k, v in d.items()}
 
 
 def same_machine(base: Run, cur: Run) -> tuple[bool, str]:
@@ -411,9 +444,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     print_checks(checks, args.only_failures)
     failed = sum(c.verdict == FAIL for c in checks)
-    counts = {v: sum(c.verdict == v for c in checks) for v in (PASS, FAIL, NOTE, SKIP)}
-    print(f"gate: {len(checks)} checks: {counts[PASS]} pass, {failed} FAIL, "
-          f"{counts[NOTE]} note, {counts[SKIP]} skip -> {'REGRESSION' if failed else 'PASS'}")
+    counts = {v: sum(c.verdict == v for c in checks) for v in (PASS, FAIL, NOTE, SKIP, INFO)}
+    print(f"gate: {len(checks)} rows: {counts[PASS]} pass, {failed} FAIL, "
+          f"{counts[NOTE]} note, {counts[SKIP]} skip, {counts[INFO]} info (not judged) -> "
+          f"{'REGRESSION' if failed else 'PASS'}")
     return 1 if failed else 0
 
 

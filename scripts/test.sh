@@ -27,14 +27,11 @@ cmake --build build-asan -j"$(nproc)"
 ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j2 -LE vulkan
 
-stage "report and gate tests (pytest)"
+stage "report and gate tests (pytest; runs the quick sweep 4 times into build/quick-runs)"
 PY=$(bash scripts/venv.sh)
-"$PY" -m pytest tests/scripts -q
+SB_SHADEBENCH=build/shadebench SB_QUICK_RUNS_DIR=build/quick-runs "$PY" -m pytest tests/scripts -q
 
-stage "quick sweep, gated against results/baseline"
-out=build/quick-sweep
-rm -rf "$out"
-./build/shadebench sweep --config bench/sweeps/quick.toml --out "$out"
-"$PY" scripts/gate.py --baseline results/baseline --current "$out" --no-absolute
+stage "quick sweep, gated against results/baseline (accuracy and within-run ratios)"
+"$PY" scripts/gate.py --baseline results/baseline --current build/quick-runs/run0 --no-absolute
 
 stage "all passed"

@@ -243,14 +243,14 @@ TEST(QuickSweepTiming, FirstWarmupFrameOfAFreshLavapipePipelineIsSlowerThanTheMe
 
 TEST(QuickSweepImages, SavedCellReferenceAndDifferenceImages) {
     std::string d = std::string(SB_QUICK_A) + "/images/";
-    for (const char *stem : {"soft_phong_sphere_L3_256x256", "lavapipe_ea_sphere_L3_256x256",
-                             "ref_exact_sphere_L3_256x256", "ref_ea-direct_sphere_L3_256x256"}) {
+    for (const char *stem : {"soft_phong_sphere_L3_512x512", "lavapipe_ea_sphere_L3_512x512",
+                             "ref_exact_sphere_L3_512x512", "ref_ea-direct_sphere_L3_512x512"}) {
         sb::NpyArray a = sb::read_npy(d + stem + ".npy");
-        EXPECT_EQ(a.shape, (std::vector<size_t>{256, 256, 2})) << stem;
+        EXPECT_EQ(a.shape, (std::vector<size_t>{512, 512, 2})) << stem;
         EXPECT_TRUE(std::ifstream(d + stem + ".png").good()) << stem;
     }
-    sb::NpyArray diff = sb::read_npy(d + "diff_soft_gouraud_vs_exact_sphere_L3_256x256.npy");
-    EXPECT_EQ(diff.shape, (std::vector<size_t>{256, 256}));
+    sb::NpyArray diff = sb::read_npy(d + "diff_soft_gouraud_vs_exact_sphere_L3_512x512.npy");
+    EXPECT_EQ(diff.shape, (std::vector<size_t>{512, 512}));
 }
 
 } // namespace

@@ -110,11 +110,14 @@ def test_soft_ea_replaced_by_ea_direct_fails_ratio(run_copy):
     fails = fail_rows(r.stdout)
     assert fails and all(f.startswith(("ratio soft ea/phong", "ratio soft ea/gouraud"))
                          for f in fails), fails
-    # 2 scenes: sphere 3 levels + seed-triangle, at 2 resolutions = 8 groups per ratio.
-    assert sum(f.startswith("ratio soft ea/phong") for f in fails) == 8
-    # soft sphere L1 64x64: ea/phong was 3.0/2.5 = 1.2, now 8.0/2.5 = 3.2.
-    assert any("soft/ea:phong/sphere/L1/64x64/t2" in f and "3.200 (baseline 1.200" in f
-               for f in fails)
+    # One verdict per ratio (the geometric mean over the fixture's 8 groups: sphere 3
+    # levels + seed-triangle, at 2 resolutions), both failing.
+    assert len(fails) == 2, fails
+    assert any(f.startswith("ratio soft ea/phong") and "geomean over 8 groups" in f for f in fails)
+    # The groups are printed unjudged: soft sphere L1 64x64 ea/phong was 3.0/2.5 = 1.2,
+    # now 8.0/2.5 = 3.2.
+    assert any("soft/ea:phong/sphere/L1/64x64/t2" in line and "3.200 (baseline 1.200" in line
+               and line.rstrip().endswith("info") for line in r.stdout.splitlines())
 
 
 def test_missing_cell_fails_and_new_cell_is_a_note(run_copy):

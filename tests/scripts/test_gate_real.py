@@ -1,0 +1,100 @@
+"""Gate self-tests on real quick sweeps (issue 7): back-to-back reruns pass (no false
+alarm), soft ea timed as ea-direct fails the ratio check, a 20% larger RMSE fails the
+accuracy check. The sweeps run here, once per session, with the built shadebench
+(SB_SHADEBENCH, default build/shadebench); scripts/test.sh then gates the first run
+against results/baseline."""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, cell_mask, edit_csv, read_csv, run_script, write_csv
+
+SHADEBENCH = Path(os.environ.get("SB_SHADEBENCH", ROOT / "build" / "shadebench"))
+RUNS = Path(os.environ.get("SB_QUICK_RUNS_DIR", ROOT / "build" / "quick-runs"))
+QUICK = ROOT / "bench" / "sweeps" / "quick.toml"
+KEY = ["backend", "device", "scene", "mesh_level", "width", "height", "threads"]
+
+
+@pytest.fixture(scope="session")
+def quick_runs() -> list[Path]:
+    """Four back-to-back quick sweeps: run0 is the baseline of the others."""
+    assert SHADEBENCH.is_file(), f"{SHADEBENCH}: build shadebench first (scripts/setup.sh)"
+    shutil.rmtree(RUNS, ignore_errors=True)
+    runs = []
+    for i in range(4):
+        out = RUNS / f"run{i}"
+        subprocess.run([str(SHADEBENCH), "sweep", "--config", str(QUICK), "--out", str(out)],
+                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                       timeout=600)
+        runs.append(out)
+    return runs
+
+
+def gate(base: Path, cur: Path) -> subprocess.CompletedProcess:
+    # Same machine, back to back: the absolute checks are on too.
+    return run_script("gate.py", "--baseline", base, "--current", cur)
+
+
+def fails(r: subprocess.CompletedProcess) -> list[str]:
+    return [l for l in r.stdout.splitlines() if l.rstrip().endswith("FAIL")]
+
+
+@pytest.mark.parametrize("i", [1, 2, 3])
+def test_back_to_back_reruns_pass(quick_runs, i):
+    r = gate(quick_runs[0], quick_runs[i])
+    assert r.returncode == 0, "\n".join(fails(r)) + r.stderr
+    for name in ("accuracy rmse", "ratio soft ea/phong", "ratio lavapipe ea/gouraud"):
+        assert name in r.stdout
+    # Images are deterministic: the error tables are identical between reruns.
+    assert (quick_runs[0] / "errors.csv").read_bytes() == (quick_runs[i] / "errors.csv").read_bytes()
+
+
+def test_soft_ea_replaced_by_ea_direct_fails_the_ratio_check(quick_runs, tmp_path):
+    cur = tmp_path / "slow"
+    shutil.copytree(quick_runs[1], cur)
+    for name, cols in (("summary.csv", ["ms_median", "ms_min", "ms_p90", "mpix_per_s", "mtri_per_s"]),
+                       ("timings.csv", ["ms"])):
+        df = read_csv(cur / name)
+        key = KEY + (["frame"] if name == "timings.csv" else [])
+        direct = df[cell_mask(df, backend="soft", interp="ea-direct")].set_index(key)[cols]
+        assert len(direct) > 0, "the quick sweep must time soft ea-direct"
+        for i in df.index[cell_mask(df, backend="soft", interp="ea")]:
+            df.loc[i, cols] = direct.loc[tuple(df.loc[i, key])].to_numpy()
+        write_csv(df, cur / name)
+    r = run_script("gate.py", "--baseline", quick_runs[0], "--current", cur, "--no-absolute")
+    assert r.returncode == 1, r.stdout[-2000:]
+    f = fails(r)
+    assert any(l.startswith("ratio soft ea/phong") for l in f), f
+    assert all(l.startswith("ratio soft ea/") for l in f), f
+
+
+def test_twenty_percent_larger_rmse_in_one_cell_fails_the_accuracy_check(quick_runs, tmp_path):
+    cur = tmp_path / "worse"
+    shutil.copytree(quick_runs[1], cur)
+    df = read_csv(cur / "errors.csv")
+    target = df.index[cell_mask(df, backend="lavapipe", interp="phong", scene="sphere-specular",
+                                reference="exact")][0]
+    df.loc[target, "rmse"] = f"{float(df.loc[target, 'rmse']) * 1.2:.9g}"
+    write_csv(df, cur / "errors.csv")
+    r = run_script("gate.py", "--baseline", quick_runs[0], "--current", cur, "--no-absolute")
+    assert r.returncode == 1
+    f = fails(r)
+    assert len(f) == 1 and f[0].startswith("accuracy rmse") and "sphere-specular" in f[0], f
+
+
+def test_missing_and_malformed_tables_exit_2(quick_runs, tmp_path):
+    broken = tmp_path / "broken"
+    shutil.copytree(quick_runs[1], broken)
+    (broken / "summary.csv").unlink()
+    r = run_script("gate.py", "--baseline", quick_runs[0], "--current", broken)
+    assert r.returncode == 2 and "summary.csv" in r.stderr and r.stderr.count("\n") == 1, r.stderr
+    shutil.copy(quick_runs[1] / "summary.csv", broken / "summary.csv")
+    (broken / "errors.csv").write_text("schema_version,backend\n1,soft,extra,fields\n")
+    r = run_script("gate.py", "--baseline", quick_runs[0], "--current", broken)
+    assert r.returncode == 2 and "errors.csv" in r.stderr, r.stderr
