@@ -78,13 +78,16 @@ class VulkanRunner : public Runner {
 
     Image read(bool normals) override {
         vk::Readback rb;
+        timed_.read(rb);
         if (normals) {
-            // A second renderer writes the normal too; the timed one writes the shade only.
+            // The timed pipeline writes the shade only; a second one writes the normal too.
+            // The shade and coverage stay the timed pipeline's, so errors describe what
+            // was timed.
+            vk::Readback rn;
             vk::Renderer withn(ctx_, scene_.desc, interp_, w_, h_, true);
             withn.draw();
-            withn.read(rb);
-        } else {
-            timed_.read(rb);
+            withn.read(rn);
+            rb.normals = std::move(rn.normals);
         }
         Image img;
         img.width = rb.width;
