@@ -5,19 +5,12 @@
 #include <string>
 
 #include "image_io.hpp"
+#include "raycast.hpp"
 #include "scene.hpp"
 
 namespace sb {
 
-// True when every mesh has an AnalyticShape and the camera is perspective: the scene has
-// an `exact` reference.
-bool has_exact_reference(const Scene &scene);
-
-// The `exact` reference: per pixel centre (SPEC §1: x_ndc = 2(i+½)/W − 1,
-// y_ndc = 1 − 2(j+½)/H) the ray from the near to the far plane is taken into each mesh's
-// object space, intersected with its analytic shape, and the nearest hit is shaded with
-// the true normal (taken to eye space by the inverse transpose of view·model) by
-// sb_shade_ref. Covered = hit between the near and far planes. No skip mask.
+// The `exact` reference (meshes/raycast.hpp) as an Image. No skip mask.
 Image render_exact(const Scene &scene, int width, int height);
 
 // A soft reference (SB_INTERP_EA_DIRECT or SB_INTERP_PHONG_F64) with normals and skip mask.

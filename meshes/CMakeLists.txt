@@ -1,11 +1,12 @@
-# Scene files, mesh loading (OpenMesh) and generators. C++17; depends on pipelines/scene.h
+# Scene files, mesh loading (OpenMesh), generators and the exact ray-cast reference. C++17; depends on pipelines/scene.h
 # and pipelines/soft/stages.h (the matrix builders) only.
 add_library(sb_meshes STATIC
   scene.cpp
   mesh_io.cpp
   prescan.cpp
   generators.cpp
-  analytic.cpp)
+  analytic.cpp
+  raycast.cpp)
 target_include_directories(sb_meshes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sb_meshes PUBLIC sb_soft tomlplusplus::tomlplusplus OpenMeshCore OpenMeshTools)
 if(SB_FUZZ)
