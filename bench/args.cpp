@@ -1,6 +1,7 @@
 #include "args.hpp"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 
 namespace sb {
@@ -55,6 +56,21 @@ int Args::get_int(const std::string &key, int fallback, int lo, int hi) const {
         throw RunError(2, command_ + ": " + key + " must be an integer in [" + std::to_string(lo) + ", " +
                               std::to_string(hi) + "], got '" + *v + "'");
     return int(x);
+}
+
+int run_guarded(const char *command, const std::function<int()> &body) {
+    try {
+        return body();
+    } catch (const InputError &e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 2;
+    } catch (const RunError &e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return e.exit_code;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "%s: %s\n", command, e.what());
+        return 1;
+    }
 }
 
 } // namespace sb

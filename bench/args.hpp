@@ -1,6 +1,7 @@
 // bench/args.hpp: a small option parser for the subcommands (--key value, --flag).
 #pragma once
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -27,5 +28,9 @@ class Args {
     std::map<std::string, std::string> values_;
     std::set<std::string> seen_;
 };
+
+// Runs a subcommand's body and maps what it throws to SPEC §5's exit codes, printing the
+// one-line message: InputError 2, RunError its own code, anything else 1.
+int run_guarded(const char *command, const std::function<int()> &body);
 
 } // namespace sb

@@ -23,7 +23,7 @@ const char kHelp[] =
 }
 
 int sb::cmd_render(int argc, char **argv) {
-    try {
+    return run_guarded("render", [&]() -> int {
         for (int i = 1; i < argc; ++i)
             if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
                 std::fputs(kHelp, stdout);
@@ -58,14 +58,5 @@ int sb::cmd_render(int argc, char **argv) {
         Image img = runner->read(args.has("--normals"));
         write_render_outputs(out, img, args.has("--normals"));
         return 0;
-    } catch (const InputError &e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        return 2;
-    } catch (const RunError &e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        return e.exit_code;
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "render: %s\n", e.what());
-        return 1;
-    }
+    });
 }

@@ -24,7 +24,7 @@ const char kHelp[] =
 }
 
 int sb::cmd_stability(int argc, char **argv) {
-    try {
+    return run_guarded("stability", [&]() -> int {
         for (int i = 1; i < argc; ++i)
             if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
                 std::fputs(kHelp, stdout);
@@ -41,11 +41,5 @@ int sb::cmd_stability(int argc, char **argv) {
         }
         write_stability_csv(dir + "/stability.csv", stability_table());
         return 0;
-    } catch (const RunError &e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        return e.exit_code;
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "stability: %s\n", e.what());
-        return 1;
-    }
+    });
 }

@@ -102,7 +102,7 @@ bool mkdirs(const std::string &dir) {
 } // namespace
 
 int sb::cmd_sweep(int argc, char **argv) {
-    try {
+    return run_guarded("sweep", [&]() -> int {
         for (int i = 1; i < argc; ++i)
             if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
                 std::fputs(kHelp, stdout);
@@ -160,14 +160,5 @@ int sb::cmd_sweep(int argc, char **argv) {
             rc = run_child(config_path, out, t);
         }
         return g_stop && rc == 0 ? 1 : rc;
-    } catch (const InputError &e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        return 2;
-    } catch (const RunError &e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        return e.exit_code;
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "sweep: %s\n", e.what());
-        return 1;
-    }
+    });
 }
