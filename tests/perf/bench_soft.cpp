@@ -6,7 +6,7 @@
 // PERFORMANCE.md are taken from the summary of one run of this program.
 //
 //   bench_soft [--frames N] [--warmup N] [--threads N] [--lavapipe] [--csv FILE]
-//              [--only fill|levels|geo|scaling] [--spec]
+//              [--only fill|ratio|scaling|levels|geo] [--spec]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -28,7 +28,7 @@
 namespace {
 
 struct Options {
-    int frames = 30, warmup = 3, threads = 1;
+    int frames = 30, warmup = 3, threads = 1, level = -1; // --level: only this level in "levels"
     bool lavapipe = false, spec = false;
     std::string csv, only, interp; // --interp: only this interpolant (for profiling)
 };
@@ -139,6 +139,59 @@ void print_cell(const Cell &c) {
     std::fflush(stdout);
 }
 
+double median_of(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0 : v[v.size() / 2];
+}
+
+// Interleaved rounds on the fill-bound scene: each round renders every interpolant once
+// on a 1-thread and a 2-thread context, so that load from other processes on the
+// machine falls on all of them alike; the ratios are medians of the per-round ratios.
+void run_ratios(const Options &opt, std::vector<Cell> &cells) {
+    const int big = 2048;
+    sb::Scene sc = make_scene(3, opt.spec, big, big);
+    const char *names[] = {"bare", "gouraud", "phong", "ea"};
+    sb_soft *ctx[2] = {sb_soft_create(), sb_soft_create()};
+    sb_soft_set_threads(ctx[0], 1);
+    sb_soft_set_threads(ctx[1], 2);
+    std::vector<double> ms[4][2];
+    for (int f = 0; f < opt.warmup + opt.frames; ++f)
+        for (int i = 0; i < 4; ++i)
+            for (int t = 0; t < 2; ++t) {
+                bool bare = i == 0;
+                sb_interp ip = bare ? SB_INTERP_GOURAUD : sb_interp_from_name(names[i]);
+                double t0 = now_ms();
+                sb_soft_render(ctx[t], &sc.desc, ip, big, big, bare ? unsigned(SB_SOFT_BARE) : 0u);
+                double t1 = now_ms();
+                if (f >= opt.warmup) ms[i][t].push_back(t1 - t0);
+            }
+    sb_soft_frame fr;
+    sb_soft_get_frame(ctx[0], &fr);
+    size_t covered = 0;
+    for (size_t i = 0; i < size_t(big) * big; ++i) covered += fr.covered[i];
+    size_t spans, span_px;
+    sb_soft_last_spans(ctx[0], &spans, &span_px);
+    for (int i = 0; i < 4; ++i)
+        for (int t = 0; t < 2; ++t) {
+            Cell c{"soft", names[i], "ratio", 3, big, big, t + 1, fr.triangles_in, covered, spans, span_px, ms[i][t]};
+            print_cell(c);
+            cells.push_back(c);
+        }
+    auto ratio = [&](int a, int ta, int b, int tb) {
+        std::vector<double> r;
+        for (size_t f = 0; f < ms[a][ta].size(); ++f) r.push_back(ms[a][ta][f] / ms[b][tb][f]);
+        return median_of(r);
+    };
+    std::printf("# per-round medians: ea/phong %.3f  ea/gouraud %.3f  phong/gouraud %.3f  gouraud/bare %.3f"
+                "  phong/bare %.3f  ea/bare %.3f\n",
+                ratio(3, 0, 2, 0), ratio(3, 0, 1, 0), ratio(2, 0, 1, 0), ratio(1, 0, 0, 0), ratio(2, 0, 0, 0),
+                ratio(3, 0, 0, 0));
+    std::printf("# 2-thread speed-up (t1/t2): bare %.3f  gouraud %.3f  phong %.3f  ea %.3f\n", ratio(0, 0, 0, 1),
+                ratio(1, 0, 1, 1), ratio(2, 0, 2, 1), ratio(3, 0, 3, 1));
+    sb_soft_destroy(ctx[0]);
+    sb_soft_destroy(ctx[1]);
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
@@ -160,9 +213,10 @@ int main(int argc, char **argv) {
         else if (a == "--csv") opt.csv = next();
         else if (a == "--only") opt.only = next();
         else if (a == "--interp") opt.interp = next();
+        else if (a == "--level") opt.level = std::atoi(next().c_str());
         else {
             std::fprintf(stderr, "usage: bench_soft [--frames N] [--warmup N] [--threads N] [--lavapipe]\n"
-                                 "                  [--spec] [--csv FILE] [--only fill|levels|geo|scaling]\n");
+                                 "                  [--spec] [--csv FILE] [--only fill|ratio|scaling|levels|geo]\n");
             return 2;
         }
     }
@@ -204,6 +258,7 @@ int main(int argc, char **argv) {
                 add(run_lavapipe(opt, *vk, sc, "fill", 3, ip, big, big, opt.threads));
 #endif
     }
+    if (want("ratio")) run_ratios(opt, cells);
     if (want("scaling")) {
         sb::Scene sc = make_scene(3, opt.spec, big, big);
         for (int t : {1, 2})
@@ -211,6 +266,7 @@ int main(int argc, char **argv) {
     }
     if (want("levels")) {
         for (int level = 3; level <= 7; ++level) {
+            if (opt.level >= 0 && level != opt.level) continue;
             sb::Scene sc = make_scene(level, opt.spec, big, big);
             for (const char *ip : {"gouraud", "phong", "ea"})
                 add(run_soft(opt, ctx, sc, "levels", level, ip, big, big, opt.threads));
