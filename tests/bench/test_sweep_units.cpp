@@ -1,5 +1,7 @@
 // Unit tests of the sweep: CSV writing and repair, config faults (exit 2 naming the file),
 // resume refusals, failing and skipped scenes, and thread counts in child processes.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -30,7 +32,8 @@ std::string slurp(const std::string &p) {
 
 // Runs `shadebench ARGS`, stderr to `err`; returns the exit code.
 int shadebench(const std::string &args, std::string *err = nullptr) {
-    std::string log = kWork + "/stderr.txt";
+    // One log per process: ctest -j runs the tests of this file in parallel processes.
+    std::string log = kWork + "/stderr." + std::to_string(getpid()) + ".txt";
     int st = std::system((std::string(SB_SHADEBENCH) + " " + args + " 2>'" + log + "' >/dev/null").c_str());
     if (err) *err = slurp(log);
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
