@@ -79,8 +79,9 @@ typedef struct ea_edge {
     double ya, inv_dy; /* window y of the top vertex, 1 / (yb - ya) */
     double xa, slope;  /* window x of the top vertex, (xb - xa) / (yb - ya) */
     int j_top;         /* first row of the edge; anchors at j_top + m K */
-    int j;             /* row of the state below, INT_MIN when none */
-    float n[3], e[3], k;
+    int j;             /* row of the state below, INT_MIN when none (always for NEAREST) */
+    int next_anchor;   /* the first anchor row after j */
+    sb_v4f n, e, k;    /* 3 channels and a zero lane: one SSE step (bit-identical to scalar) */
 } ea_edge;
 
 static void ea_edge_init(ea_edge *ed, const sb_wvert *a, const sb_wvert *b) {
@@ -95,7 +96,9 @@ static void ea_edge_init(ea_edge *ed, const sb_wvert *a, const sb_wvert *b) {
     ed->j = INT_MIN;
     double w = ed->sl.mode == SB_SLERP_SIN ? ed->sl.theta * ed->inv_dy : 0.0;
     double s = sin(0.5 * w);
-    ed->k = (float)(4.0 * s * s);
+    float k = (float)(4.0 * s * s);
+    ed->k = (sb_v4f){k, k, k, k};
+    ed->next_anchor = INT_MIN;
 }
 
 static void ea_edge_eval_d(const ea_edge *ed, int j, double out[3]) {
@@ -108,39 +111,40 @@ static void ea_edge_anchor(ea_edge *ed, int j) {
     double n0[3], n1[3];
     ea_edge_eval_d(ed, j, n0);
     ea_edge_eval_d(ed, j + 1, n1);
-    for (int i = 0; i < 3; ++i) {
-        ed->n[i] = (float)n0[i];
-        ed->e[i] = (float)(n1[i] - n0[i]);
-    }
+    ed->n = (sb_v4f){(float)n0[0], (float)n0[1], (float)n0[2], 0.0f};
+    ed->e = (sb_v4f){(float)(n1[0] - n0[0]), (float)(n1[1] - n0[1]), (float)(n1[2] - n0[2]), 0.0f};
     ed->j = j;
+    ed->next_anchor = j + SB_EA_EDGE_ANCHOR;
 }
 
+/* The same two float operations per channel as the scalar form (no FMA in this file). */
 static inline void ea_edge_step(ea_edge *ed) {
-    for (int i = 0; i < 3; ++i) {
-        ed->n[i] += ed->e[i];
-        ed->e[i] -= ed->k * ed->n[i];
-    }
+    ed->n += ed->e;
+    ed->e -= ed->k * ed->n;
     ++ed->j;
 }
 
 /* Moves the edge's state to row j, deterministically: from the anchor at or above j. */
-static inline void ea_edge_seek(ea_edge *ed, int j, float out[3]) {
-    if (ed->j == j - 1 && (j - ed->j_top) % SB_EA_EDGE_ANCHOR != 0 &&
-        ed->sl.mode != SB_SLERP_NEAREST) { /* the next row, not an anchor: one step */
-        ea_edge_step(ed);
-        memcpy(out, ed->n, sizeof ed->n);
-        return;
-    }
+static void ea_edge_seek_far(ea_edge *ed, int j, sb_v4f *out) {
     if (ed->sl.mode == SB_SLERP_NEAREST) {
         double n[3];
         ea_edge_eval_d(ed, j, n);
-        for (int i = 0; i < 3; ++i) out[i] = (float)n[i];
+        *out = (sb_v4f){(float)n[0], (float)n[1], (float)n[2], 0.0f};
         return;
     }
     int anchor = ed->j_top + (j - ed->j_top) / SB_EA_EDGE_ANCHOR * SB_EA_EDGE_ANCHOR;
     if (ed->j == INT_MIN || ed->j > j || ed->j < anchor) ea_edge_anchor(ed, anchor);
     while (ed->j < j) ea_edge_step(ed);
-    memcpy(out, ed->n, sizeof ed->n);
+    *out = ed->n;
+}
+
+static inline __attribute__((always_inline)) void ea_edge_seek(ea_edge *ed, int j, sb_v4f *out) {
+    if (ed->j == j - 1 && j != ed->next_anchor) { /* the next row, not an anchor: one step */
+        ea_edge_step(ed);
+        *out = ed->n;
+        return;
+    }
+    ea_edge_seek_far(ed, j, out);
 }
 
 /* ---------------------------------------------------------------- the rows */
@@ -323,13 +327,6 @@ static void row_phong_f64(const sb_raster_job *job, const tri_setup *t, int j, i
     }
 }
 
-/* One row's EA data: the edge points and normals, left and right (SPEC §3). */
-typedef struct ea_row {
-    double xl, xr;
-    float nl[3], nr[3];
-    int skip_edges;
-} ea_row;
-
 typedef struct ea_tri {
     ea_edge lng, s01, s12;
 } ea_tri;
@@ -339,35 +336,26 @@ static double edge_x_at(const sb_wvert *a, const sb_wvert *b, double yc) {
     return xa + (xb - xa) * ((yc - ya) / (yb - ya));
 }
 
-static void ea_row_setup(const tri_setup *t, ea_tri *et, int j, ea_row *r) {
+/* Queues the row's EA span (SPEC §3: the edge points and normals, left and right); the
+ * kernel runs up to SB_EA_BATCH of them at once. se is the row's short edge. */
+static inline __attribute__((always_inline)) void row_ea(const tri_setup *t, ea_tri *et,
+                                                          ea_edge *se, int j, int i0, int i1,
+                                                          row_out *o, sb_ea_row *batch) {
+    span_out(t, j, i0, i1, o, &batch->o);
     double yc = j + 0.5;
-    int upper = 256 * (int64_t)j + 128 < t->v[1]->Y;
-    ea_edge *se = upper ? &et->s01 : &et->s12;
-    float nlong[3], nshort[3];
-    ea_edge_seek(&et->lng, j, nlong);
-    ea_edge_seek(se, j, nshort);
+    sb_v4f nlong, nshort;
+    ea_edge_seek(&et->lng, j, &nlong);
+    ea_edge_seek(se, j, &nshort);
     double xlong = et->lng.xa + et->lng.slope * (yc - et->lng.ya);
     double xshort = se->xa + se->slope * (yc - se->ya);
     /* The point with the smaller x is the left one. */
     int short_left = xshort < xlong;
-    r->xl = short_left ? xshort : xlong;
-    r->xr = short_left ? xlong : xshort;
-    memcpy(r->nl, short_left ? nshort : nlong, sizeof r->nl);
-    memcpy(r->nr, short_left ? nlong : nshort, sizeof r->nr);
-    r->skip_edges = et->lng.sl.skip || se->sl.skip;
-}
-
-/* Queues the row's EA span; the kernel runs up to SB_EA_BATCH of them at once. */
-static void row_ea(const tri_setup *t, ea_tri *et, int j, int i0, int i1, row_out *o,
-                   sb_ea_row *batch) {
-    span_out(t, j, i0, i1, o, &batch->o);
-    ea_row r;
-    ea_row_setup(t, et, j, &r);
-    if (r.skip_edges) batch->o.bits |= SB_SKIP_NEAR_OPPOSITE;
-    memcpy(batch->a, r.nl, sizeof batch->a);
-    memcpy(batch->b, r.nr, sizeof batch->b);
-    batch->xl = r.xl;
-    batch->xr = r.xr;
+    batch->xl = short_left ? xshort : xlong;
+    batch->xr = short_left ? xlong : xshort;
+    sb_v4f nl = short_left ? nshort : nlong, nr = short_left ? nlong : nshort;
+    memcpy(batch->a, &nl, sizeof batch->a);
+    memcpy(batch->b, &nr, sizeof batch->b);
+    if (et->lng.sl.skip | se->sl.skip) batch->o.bits |= SB_SKIP_NEAR_OPPOSITE;
 }
 
 void sb_soft_ea_span(const sb_scene *scene, const float nl[3], const float nr[3], double xl,
@@ -375,7 +363,7 @@ void sb_soft_ea_span(const sb_scene *scene, const float nl[3], const float nr[3]
     sb_light_f lt;
     sb_light_setup(scene, &lt);
     for (int i = i0; i < i1; ++i) depth[i] = 1.0f;
-    sb_ea_row r = {{nl[0], nl[1], nl[2]}, {nr[0], nr[1], nr[2]}, xl, xr,
+    sb_ea_row r = {{nl[0], nl[1], nl[2], 0.0f}, {nr[0], nr[1], nr[2], 0.0f}, xl, xr,
                    {depth, shade, normals, NULL, i0, i1, 0.5f, 0.0f, 0}};
     sb_span_kernels_get()->ea(&lt, &r, 1);
 }
@@ -511,7 +499,8 @@ static void raster_triangle(const sb_raster_job *job, const sb_tri *tri, int ind
                 case SB_INTERP_PHONG: row_phong(job, &t, j, (int)i0, (int)i1, &o); break;
                 case SB_INTERP_PHONG_F64: row_phong_f64(job, &t, j, (int)i0, (int)i1, &o); break;
                 case SB_INTERP_EA:
-                    row_ea(&t, &et, j, (int)i0, (int)i1, &o, &batch[nbatch]);
+                    row_ea(&t, &et, j < jm ? &et.s01 : &et.s12, j, (int)i0, (int)i1, &o,
+                           &batch[nbatch]);
                     if (++nbatch == SB_EA_BATCH) {
                         job->kernels->ea(&job->light, batch, nbatch);
                         nbatch = 0;

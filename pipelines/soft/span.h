@@ -41,9 +41,13 @@ typedef struct sb_phong_span {
     const void *nearest_ctx;
 } sb_phong_span;
 
-/* One EA span: the edge normals a (left) and b (right) at x = xl, xr. */
+/* Four floats in one SSE register (GCC/Clang vector extension; plain code elsewhere). */
+typedef float sb_v4f __attribute__((vector_size(16)));
+
+/* One EA span: the edge normals a (left) and b (right) at x = xl, xr; a[3], b[3] are
+ * padding (a row is 8 floats, so a batch of 8 rows is one 8x8 transpose). */
 typedef struct sb_ea_row {
-    float a[3], b[3];
+    float a[4], b[4];
     double xl, xr;
     sb_span_out o;
 } sb_ea_row;

@@ -466,6 +466,90 @@ static inline __attribute__((always_inline)) void ea_loop(const sb_light_f *lt,
     }
 }
 
+/* One batch's per-span constants, one row per element (k_ea_rows), and the rows'
+ * pixel-lane phases. */
+typedef struct ea_batch {
+    vf C[8], S[8];
+    float P0[8], P1[8], Q0[8], Q1[8], kap[8], eh[8], s8[8];
+    float theta[8], cth[8], isth[8], c64[8], s64[8];
+    double inv_w[8];
+} ea_batch;
+
+/* A span of at most SB_EA_SPAN_ANCHOR * SB_EA_SPAN_RENEW pixels (no renewal) with theta in
+ * [1e-6, pi - 1e-3] and no skip mask or normals: ea_loop's operations in the same order,
+ * so the values are ea_loop's bit for bit. */
+static inline __attribute__((always_inline)) void ea_short_body(const sb_light_f *lt,
+                                                                const sb_span_out *o,
+                                                                const ea_batch *bt, int r,
+                                                                const int kd, const int ks) {
+    int n = o->i1 - o->i0;
+    vf cph = bt->C[r], sph = bt->S[r];
+    vf eh = vset1(bt->eh[r]), s8 = vset1(bt->s8[r]), kap = vset1(bt->kap[r]);
+    vf P0 = vset1(bt->P0[r]), Q0 = vset1(bt->Q0[r]), P1 = vset1(bt->P1[r]), Q1 = vset1(bt->Q1[r]);
+    vf d0 = vset1(0.0f), e0 = d0, d1 = d0, e1 = d0;
+    vf z0 = vset1(o->z0), dz = vset1(o->dz), k = viota(), eight = vset1(8.0f);
+    shade_c sc = shade_setup(lt);
+    float *depth = o->depth + o->i0, *shade = o->shade + o->i0;
+    int c = 0;
+    for (;;) {
+        vf ec = vfnma(eh, cph, vmul(vset1(-1.0f), vmul(s8, sph)));
+        vf esn = vfnma(eh, sph, vmul(s8, cph));
+        if (kd) EA_SEED(d0, e0, P0, Q0, cph, sph, ec, esn);
+        if (ks) EA_SEED(d1, e1, P1, Q1, cph, sph, ec, esn);
+        int end = c + SB_EA_SPAN_ANCHOR < n ? c + SB_EA_SPAN_ANCHOR : n;
+        for (; c + 8 <= end; c += 8, k = vadd(k, eight)) {
+            vf z = vfma(k, dz, z0);
+            vm msk = vlt(z, vload(depth + c));
+            vmaskstore(depth + c, msk, z);
+            vmaskstore(shade + c, msk, shade_v(&sc, d0, d1, kd, ks));
+            if (kd) { d0 = vadd(d0, e0); e0 = vfnma(kap, d0, e0); }
+            if (ks) { d1 = vadd(d1, e1); e1 = vfnma(kap, d1, e1); }
+        }
+        if (c < end) {
+            put_fast(o, o->i0 + c, end - c, vfma(k, dz, z0), shade_v(&sc, d0, d1, kd, ks));
+            c = end;
+        }
+        if (c >= n) return;
+        /* the next anchor: turn the phases by 64 w (n <= 1024: no renewal) */
+        vf c64 = vset1(bt->c64[r]), s64 = vset1(bt->s64[r]);
+        vf c2 = vfnma(sph, s64, vmul(cph, c64));
+        sph = vfma(cph, s64, vmul(sph, c64));
+        cph = c2;
+    }
+}
+
+/* The timed path of one span (no skip mask or normals, theta <= pi - 1e-3), kept out of
+ * line with few arguments: inlined into k_ea_rows, the row's constants were spilled and
+ * reloaded (about 100 instructions per span). */
+#define SB_EA_SHORT(name, kd, ks)                                                            \
+    static __attribute__((noinline)) void name(const sb_light_f *lt, const sb_ea_row *R,     \
+                                               const ea_batch *bt, int r) {                  \
+        float th = bt->theta[r];                                                             \
+        if (R->o.i1 - R->o.i0 <= SB_EA_SPAN_ANCHOR * SB_EA_SPAN_RENEW &&                     \
+            th >= SB_EA_LERP_THETA) {                                                        \
+            ea_short_body(lt, &R->o, bt, r, kd, ks);                                         \
+            return;                                                                          \
+        }                                                                                    \
+        ea_setup es;                                                                         \
+        es.theta = th;                                                                       \
+        es.lerp = th < SB_EA_LERP_THETA;                                                     \
+        es.xl = R->xl;                                                                       \
+        es.inv_w = bt->inv_w[r];                                                             \
+        es.cth = bt->cth[r];                                                                 \
+        es.inv_sth = bt->isth[r];                                                            \
+        es.P[0] = bt->P0[r];                                                                 \
+        es.P[1] = bt->P1[r];                                                                 \
+        es.Q[0] = bt->Q0[r];                                                                 \
+        es.Q[1] = bt->Q1[r];                                                                 \
+        ea_steps st = {vset1(bt->kap[r]), vset1(bt->eh[r]), vset1(bt->s8[r]),                \
+                       vset1(bt->c64[r]), vset1(bt->s64[r])};                                \
+        ea_loop(lt, &R->o, &es, bt->C[r], bt->S[r], &st, kd, ks);                            \
+    }
+SB_EA_SHORT(ea_short_00, 0, 0)
+SB_EA_SHORT(ea_short_10, 1, 0)
+SB_EA_SHORT(ea_short_01, 0, 1)
+SB_EA_SHORT(ea_short_11, 1, 1)
+
 /* The same recurrence for every channel, with the normals and the skip mask (not the
  * timed path; the values are those of ea_loop, channel by channel). */
 static void ea_loop_slow(const sb_light_f *lt, const sb_span_out *o, ea_setup *es, vf cph,
@@ -550,22 +634,44 @@ static inline vf vdot3(vf ax, vf ay, vf az, const float v[3]) {
  * phase phi0 + j w for j = 0..7 as (cos phi0, sin phi0) turned by w, 2w, 4w and their
  * products, transposed from row-lanes to pixel-lanes. */
 static void k_ea_rows(const sb_light_f *lt, const sb_ea_row *rows, int count) {
-    float A[6][8], s0[8], iw[8];
-    double inv_w[8];
+    float s0[8], iw[8];
+    ea_batch bt;
+    double *inv_w = bt.inv_w;
+    vf A[8]; /* row r's a[0..3], b[0..3], transposed to one channel per vector */
+    double xl[8], xr[8], p0[8];
     for (int r = 0; r < 8; ++r) {
         const sb_ea_row *R = &rows[r < count ? r : 0];
-        for (int q = 0; q < 3; ++q) {
-            A[q][r] = R->a[q];
-            A[3 + q][r] = R->b[q];
-        }
-        double wd = R->xr - R->xl;
+        A[r] = vload(R->a);
+        xl[r] = R->xl;
+        xr[r] = R->xr;
+        p0[r] = R->o.i0 + 0.5;
+    }
+#if SB_SPAN_AVX2 /* the same IEEE operations, 4 doubles at a time */
+    for (int h = 0; h < 8; h += 4) {
+        __m256d vl = _mm256_loadu_pd(xl + h), wd = _mm256_sub_pd(_mm256_loadu_pd(xr + h), vl);
+        __m256d zd = _mm256_setzero_pd(), od = _mm256_set1_pd(1.0);
+        __m256d iv = _mm256_and_pd(_mm256_div_pd(od, wd), _mm256_cmp_pd(zd, wd, _CMP_LT_OQ));
+        _mm256_storeu_pd(inv_w + h, iv);
+        __m256d v = _mm256_mul_pd(_mm256_sub_pd(_mm256_loadu_pd(p0 + h), vl), iv);
+        v = _mm256_blendv_pd(v, zd, _mm256_cmp_pd(v, zd, _CMP_LT_OQ));
+        v = _mm256_blendv_pd(v, od, _mm256_cmp_pd(od, v, _CMP_LT_OQ));
+        _mm_storeu_ps(s0 + h, _mm256_cvtpd_ps(v));
+        _mm_storeu_ps(iw + h, _mm256_cvtpd_ps(iv));
+    }
+#else
+    for (int r = 0; r < 8; ++r) {
+        double wd = xr[r] - xl[r];
         inv_w[r] = wd > 0.0 ? 1.0 / wd : 0.0;
-        double v = (R->o.i0 + 0.5 - R->xl) * inv_w[r];
-        s0[r] = (float)(v < 0.0 ? 0.0 : v > 1.0 ? 1.0 : v);
+        double v = (p0[r] - xl[r]) * inv_w[r];
+        v = v < 0.0 ? 0.0 : v;
+        v = v > 1.0 ? 1.0 : v;
+        s0[r] = (float)v;
         iw[r] = (float)inv_w[r];
     }
-    vf ax = vload(A[0]), ay = vload(A[1]), az = vload(A[2]);
-    vf bx = vload(A[3]), by = vload(A[4]), bz = vload(A[5]);
+#endif
+    vtranspose8(A);
+    vf ax = A[0], ay = A[1], az = A[2];
+    vf bx = A[4], by = A[5], bz = A[6];
     vf dx = vsub(ax, bx), dy = vsub(ay, by), dzv = vsub(az, bz);
     vf sx = vadd(ax, bx), sy = vadd(ay, by), sz = vadd(az, bz);
     vf u2 = vfma(dzv, dzv, vfma(dy, dy, vmul(dx, dx)));
@@ -588,7 +694,7 @@ static void k_ea_rows(const sb_light_f *lt, const sb_ea_row *rows, int count) {
     vsincos(vmul(vset1(2.0f), w), &s2, &c2);
     vsincos(vmul(vset1(4.0f), w), &s4, &c4);
     vsincos(vmul(vset1(64.0f), w), &s64, &c64);
-    vf C[8], S[8];
+    vf *C = bt.C, *S = bt.S;
     C[0] = c0;
     S[0] = sn0;
     vcmul(c0, sn0, c1, s1, &C[1], &S[1]);
@@ -597,8 +703,9 @@ static void k_ea_rows(const sb_light_f *lt, const sb_ea_row *rows, int count) {
     for (int j = 0; j < 4; ++j) vcmul(C[j], S[j], c4, s4, &C[4 + j], &S[4 + j]);
     vtranspose8(C);
     vtranspose8(S);
-    float f_theta[8], f_P0[8], f_P1[8], f_Q0[8], f_Q1[8], f_cth[8], f_isth[8];
-    float f_kap[8], f_eh[8], f_s8[8], f_c64[8], f_s64[8];
+    float *f_theta = bt.theta, *f_cth = bt.cth, *f_isth = bt.isth, *f_c64 = bt.c64, *f_s64 = bt.s64;
+    float *f_P0 = bt.P0, *f_P1 = bt.P1, *f_Q0 = bt.Q0, *f_Q1 = bt.Q1;
+    float *f_kap = bt.kap, *f_eh = bt.eh, *f_s8 = bt.s8;
     vstore(f_theta, theta);
     vstore(f_P0, dl0);
     vstore(f_P1, dl1);
@@ -613,10 +720,16 @@ static void k_ea_rows(const sb_light_f *lt, const sb_ea_row *rows, int count) {
     vstore(f_c64, c64);
     vstore(f_s64, s64);
     int kd = lt->use_kd, ks = lt->use_ks;
+    void (*short_fn)(const sb_light_f *, const sb_ea_row *, const ea_batch *, int) =
+        kd ? (ks ? ea_short_11 : ea_short_10) : (ks ? ea_short_01 : ea_short_00);
     for (int r = 0; r < count; ++r) {
         const sb_ea_row *R = &rows[r];
-        sb_span_out o = R->o;
         float th = f_theta[r];
+        if (!SB_SLOW(&R->o) && th <= (float)SB_THETA_DEFINED) {
+            short_fn(lt, R, &bt, r);
+            continue;
+        }
+        sb_span_out o = R->o;
         if (th > (float)SB_THETA_SKIP) o.bits |= SB_SKIP_NEAR_OPPOSITE;
         if (th > (float)SB_THETA_DEFINED) {
             /* Project rule beyond pi - 1e-3: the nearest endpoint, a for s < 1/2. */
