@@ -27,6 +27,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker as mticker  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
@@ -267,6 +268,8 @@ def fig_speed_error(cells: pd.DataFrame, scene: str, out: Path, rep: Report) -> 
                                 "data"), fontsize=7, color="grey")
             ax.set_xscale("log")
             ax.set_yscale("log")
+            # A narrow log range labels its minor ticks too, and they overlap.
+            ax.xaxis.set_minor_formatter(mticker.NullFormatter())
             ax.set_xlabel("frame time, median (ms, log)")
             ax.set_ylabel(ylabel)
             ax.set_title(f"{scene} {res}, ref {ref}")
@@ -274,8 +277,10 @@ def fig_speed_error(cells: pd.DataFrame, scene: str, out: Path, rep: Report) -> 
             if pts:
                 ax.legend(fontsize=7)
             else:
-                ax.text(0.5, 0.5, f"no {metric} values (images not saved?)", ha="center",
-                        va="center", transform=ax.transAxes)
+                ax.set_axis_off()  # an empty frame with log axes would read as data
+                ax.text(0.5, 0.5, f"{scene} {res}: no {metric} values\n(the sweep saved no "
+                        "images of this size)", ha="center", va="center", transform=ax.transAxes,
+                        fontsize=9, color="grey")
     return save(fig, out, f"speed_error_{slug(scene)}.png", rep)
 
 
