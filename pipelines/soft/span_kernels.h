@@ -691,8 +691,12 @@ static void k_ea_rows(const sb_light_f *lt, const sb_ea_row *rows, int count) {
     vf c0, sn0, c1, s1, c2, s2, c4, s4, c64, s64;
     vsincos(vmul(theta, vload(s0)), &sn0, &c0);
     vsincos(w, &s1, &c1);
-    vsincos(vmul(vset1(2.0f), w), &s2, &c2);
-    vsincos(vmul(vset1(4.0f), w), &s4, &c4);
+    /* 2w and 4w by the double-angle formulas: sin keeps its relative precision (kappa
+     * below is 4 sin^2(4w)), and 1 - 2 sin^2 has no cancellation. */
+    s2 = vmul(vset1(2.0f), vmul(s1, c1));
+    c2 = vfnma(vset1(2.0f), vmul(s1, s1), vset1(1.0f));
+    s4 = vmul(vset1(2.0f), vmul(s2, c2));
+    c4 = vfnma(vset1(2.0f), vmul(s2, s2), vset1(1.0f));
     vsincos(vmul(vset1(64.0f), w), &s64, &c64);
     vf *C = bt.C, *S = bt.S;
     C[0] = c0;
