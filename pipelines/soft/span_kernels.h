@@ -518,32 +518,50 @@ static inline __attribute__((always_inline)) void ea_short_body(const sb_light_f
     }
 }
 
-/* The timed path of one span (no skip mask or normals, theta <= pi - 1e-3), kept out of
- * line with few arguments: inlined into k_ea_rows, the row's constants were spilled and
- * reloaded (about 100 instructions per span). */
+/* A span of the timed path that ea_short_body does not take (longer than 1024 px, or the
+ * lerp below theta = 1e-6): ea_loop, out of line. */
+static __attribute__((noinline)) void ea_long(const sb_light_f *lt, const sb_ea_row *R,
+                                              const ea_batch *bt, int r, int kd, int ks) {
+    float th = bt->theta[r];
+    ea_setup es;
+    es.theta = th;
+    es.lerp = th < SB_EA_LERP_THETA;
+    es.xl = R->xl;
+    es.inv_w = bt->inv_w[r];
+    es.cth = bt->cth[r];
+    es.inv_sth = bt->isth[r];
+    es.P[0] = bt->P0[r];
+    es.P[1] = bt->P1[r];
+    es.Q[0] = bt->Q0[r];
+    es.Q[1] = bt->Q1[r];
+    ea_steps st = {vset1(bt->kap[r]), vset1(bt->eh[r]), vset1(bt->s8[r]), vset1(bt->c64[r]),
+                   vset1(bt->s64[r])};
+    if (kd && !ks) ea_loop(lt, &R->o, &es, bt->C[r], bt->S[r], &st, 1, 0);
+    else if (!kd && ks) ea_loop(lt, &R->o, &es, bt->C[r], bt->S[r], &st, 0, 1);
+    else if (kd && ks) ea_loop(lt, &R->o, &es, bt->C[r], bt->S[r], &st, 1, 1);
+    else ea_loop(lt, &R->o, &es, bt->C[r], bt->S[r], &st, 0, 0);
+}
+
+/* The timed path of a batch (no skip mask or normals, theta <= pi - 1e-3), one tight loop
+ * kept out of line: inlined into k_ea_rows, the rows' constants were spilled and reloaded
+ * (about 100 instructions per span). Returns the rows it left to the general path. */
 #define SB_EA_SHORT(name, kd, ks)                                                            \
-    static __attribute__((noinline)) void name(const sb_light_f *lt, const sb_ea_row *R,     \
-                                               const ea_batch *bt, int r) {                  \
-        float th = bt->theta[r];                                                             \
-        if (R->o.i1 - R->o.i0 <= SB_EA_SPAN_ANCHOR * SB_EA_SPAN_RENEW &&                     \
-            th >= SB_EA_LERP_THETA) {                                                        \
-            ea_short_body(lt, &R->o, bt, r, kd, ks);                                         \
-            return;                                                                          \
+    static __attribute__((noinline)) unsigned name(const sb_light_f *lt, const sb_ea_row *rows, \
+                                                   const ea_batch *bt, int count) {          \
+        unsigned rest = 0;                                                                   \
+        for (int r = 0; r < count; ++r) {                                                    \
+            const sb_ea_row *R = &rows[r];                                                   \
+            float th = bt->theta[r];                                                         \
+            if (SB_SLOW(&R->o) || !(th <= (float)SB_THETA_DEFINED)) {                        \
+                rest |= 1u << r;                                                             \
+            } else if (R->o.i1 - R->o.i0 <= SB_EA_SPAN_ANCHOR * SB_EA_SPAN_RENEW &&          \
+                       th >= SB_EA_LERP_THETA) {                                             \
+                ea_short_body(lt, &R->o, bt, r, kd, ks);                                     \
+            } else {                                                                         \
+                ea_long(lt, R, bt, r, kd, ks);                                               \
+            }                                                                                \
         }                                                                                    \
-        ea_setup es;                                                                         \
-        es.theta = th;                                                                       \
-        es.lerp = th < SB_EA_LERP_THETA;                                                     \
-        es.xl = R->xl;                                                                       \
-        es.inv_w = bt->inv_w[r];                                                             \
-        es.cth = bt->cth[r];                                                                 \
-        es.inv_sth = bt->isth[r];                                                            \
-        es.P[0] = bt->P0[r];                                                                 \
-        es.P[1] = bt->P1[r];                                                                 \
-        es.Q[0] = bt->Q0[r];                                                                 \
-        es.Q[1] = bt->Q1[r];                                                                 \
-        ea_steps st = {vset1(bt->kap[r]), vset1(bt->eh[r]), vset1(bt->s8[r]),                \
-                       vset1(bt->c64[r]), vset1(bt->s64[r])};                                \
-        ea_loop(lt, &R->o, &es, bt->C[r], bt->S[r], &st, kd, ks);                            \
+        return rest;                                                                         \
     }
 SB_EA_SHORT(ea_short_00, 0, 0)
 SB_EA_SHORT(ea_short_10, 1, 0)
@@ -724,15 +742,16 @@ static void k_ea_rows(const sb_light_f *lt, const sb_ea_row *rows, int count) {
     vstore(f_c64, c64);
     vstore(f_s64, s64);
     int kd = lt->use_kd, ks = lt->use_ks;
-    void (*short_fn)(const sb_light_f *, const sb_ea_row *, const ea_batch *, int) =
+    unsigned (*short_fn)(const sb_light_f *, const sb_ea_row *, const ea_batch *, int) =
         kd ? (ks ? ea_short_11 : ea_short_10) : (ks ? ea_short_01 : ea_short_00);
-    for (int r = 0; r < count; ++r) {
+    /* The timed path first, in a tight loop; the rest (skip mask or normals, beyond
+     * pi - 1e-3) after it. Rows are different image rows, so the order is free. */
+    unsigned rest = short_fn(lt, rows, &bt, count);
+    for (int r = 0; rest; ++r) {
+        if (!((rest >> r) & 1u)) continue;
+        rest &= ~(1u << r);
         const sb_ea_row *R = &rows[r];
         float th = f_theta[r];
-        if (!SB_SLOW(&R->o) && th <= (float)SB_THETA_DEFINED) {
-            short_fn(lt, R, &bt, r);
-            continue;
-        }
         sb_span_out o = R->o;
         if (th > (float)SB_THETA_SKIP) o.bits |= SB_SKIP_NEAR_OPPOSITE;
         if (th > (float)SB_THETA_DEFINED) {
