@@ -510,14 +510,14 @@ static void raster_triangle(const sb_raster_job *job, const sb_tri *tri, int ind
                 default: break;
                 }
             }
-            if (nbatch) { /* the segment's last EA spans */
-                job->kernels->ea(&job->light, batch, nbatch);
-                nbatch = 0;
-            }
             if (j >= block_end) break;
             seg_end = block_end;
         }
     }
+    /* The triangle's last EA spans. A batch may hold rows of several blocks and of both
+     * short edges: each row carries its own edge data, and its values do not depend on
+     * the batch it is in. */
+    if (nbatch) job->kernels->ea(&job->light, batch, nbatch);
 }
 
 void sb_raster_rows(const sb_raster_job *job, int index, int count) {
