@@ -651,6 +651,62 @@ static inline vf vdot3(vf ax, vf ay, vf az, const float v[3]) {
  * depend on which rows share its batch. Then each row's lanes (pixels) are seeded:
  * phase phi0 + j w for j = 0..7 as (cos phi0, sin phi0) turned by w, 2w, 4w and their
  * products, transposed from row-lanes to pixel-lanes. */
+/* The rows the timed path leaves (skip mask or normals, beyond pi - 1e-3), out of line so
+ * that the batch setup keeps its registers. */
+static __attribute__((noinline)) void ea_rest(const sb_light_f *lt, const sb_ea_row *rows,
+                                              const ea_batch *bt, unsigned rest) {
+    const float *f_theta = bt->theta, *f_P0 = bt->P0, *f_P1 = bt->P1, *f_Q0 = bt->Q0, *f_Q1 = bt->Q1;
+    const float *f_cth = bt->cth, *f_isth = bt->isth, *f_kap = bt->kap, *f_eh = bt->eh, *f_s8 = bt->s8;
+    const float *f_c64 = bt->c64, *f_s64 = bt->s64;
+    const double *inv_w = bt->inv_w;
+    const vf *C = bt->C, *S = bt->S;
+    int kd = lt->use_kd, ks = lt->use_ks;
+    for (int r = 0; rest; ++r) {
+        if (!((rest >> r) & 1u)) continue;
+        rest &= ~(1u << r);
+        const sb_ea_row *R = &rows[r];
+        float th = f_theta[r];
+        sb_span_out o = R->o;
+        if (th > (float)SB_THETA_SKIP) o.bits |= SB_SKIP_NEAR_OPPOSITE;
+        if (th > (float)SB_THETA_DEFINED) {
+            /* Project rule beyond pi - 1e-3: the nearest endpoint, a for s < 1/2. */
+            float shl = sb_shade_terms(lt, f_P0[r], f_P1[r]);
+            float shr = sb_shade_terms(lt, R->b[0] * lt->l[0] + R->b[1] * lt->l[1] + R->b[2] * lt->l[2],
+                                       R->b[0] * lt->h[0] + R->b[1] * lt->h[1] + R->b[2] * lt->h[2]);
+            for (int i = o.i0; i < o.i1; i += 8) {
+                float sh[8], zz[8], nn[3][8];
+                int m = o.i1 - i < 8 ? o.i1 - i : 8;
+                for (int l = 0; l < 8; ++l) {
+                    int left = (i + l + 0.5 - R->xl) * inv_w[r] < 0.5;
+                    sh[l] = left ? shl : shr;
+                    zz[l] = o.z0 + (float)(i + l - o.i0) * o.dz;
+                    for (int q = 0; q < 3; ++q) nn[q][l] = left ? R->a[q] : R->b[q];
+                }
+                vf nrm[3] = {vload(nn[0]), vload(nn[1]), vload(nn[2])};
+                put_slow(&o, i, m, vload(zz), vload(sh), nrm, 0);
+            }
+            continue;
+        }
+        ea_setup es;
+        es.theta = th;
+        es.lerp = th < SB_EA_LERP_THETA;
+        es.xl = R->xl;
+        es.inv_w = inv_w[r];
+        es.cth = f_cth[r];
+        es.inv_sth = f_isth[r];
+        es.P[0] = f_P0[r];
+        es.P[1] = f_P1[r];
+        es.Q[0] = f_Q0[r];
+        es.Q[1] = f_Q1[r];
+        ea_steps st = {vset1(f_kap[r]), vset1(f_eh[r]), vset1(f_s8[r]), vset1(f_c64[r]), vset1(f_s64[r])};
+        if (SB_SLOW(&o)) ea_loop_slow(lt, &o, &es, C[r], S[r], &st, R->a, R->b);
+        else if (kd && !ks) ea_loop(lt, &o, &es, C[r], S[r], &st, 1, 0);
+        else if (!kd && ks) ea_loop(lt, &o, &es, C[r], S[r], &st, 0, 1);
+        else if (kd && ks) ea_loop(lt, &o, &es, C[r], S[r], &st, 1, 1);
+        else ea_loop(lt, &o, &es, C[r], S[r], &st, 0, 0);
+    }
+}
+
 static void k_ea_rows(const sb_light_f *lt, const sb_ea_row *rows, int count) {
     float s0[8], iw[8];
     ea_batch bt;
@@ -747,50 +803,7 @@ static void k_ea_rows(const sb_light_f *lt, const sb_ea_row *rows, int count) {
     /* The timed path first, in a tight loop; the rest (skip mask or normals, beyond
      * pi - 1e-3) after it. Rows are different image rows, so the order is free. */
     unsigned rest = short_fn(lt, rows, &bt, count);
-    for (int r = 0; rest; ++r) {
-        if (!((rest >> r) & 1u)) continue;
-        rest &= ~(1u << r);
-        const sb_ea_row *R = &rows[r];
-        float th = f_theta[r];
-        sb_span_out o = R->o;
-        if (th > (float)SB_THETA_SKIP) o.bits |= SB_SKIP_NEAR_OPPOSITE;
-        if (th > (float)SB_THETA_DEFINED) {
-            /* Project rule beyond pi - 1e-3: the nearest endpoint, a for s < 1/2. */
-            float shl = sb_shade_terms(lt, f_P0[r], f_P1[r]);
-            float shr = sb_shade_terms(lt, R->b[0] * lt->l[0] + R->b[1] * lt->l[1] + R->b[2] * lt->l[2],
-                                       R->b[0] * lt->h[0] + R->b[1] * lt->h[1] + R->b[2] * lt->h[2]);
-            for (int i = o.i0; i < o.i1; i += 8) {
-                float sh[8], zz[8], nn[3][8];
-                int m = o.i1 - i < 8 ? o.i1 - i : 8;
-                for (int l = 0; l < 8; ++l) {
-                    int left = (i + l + 0.5 - R->xl) * inv_w[r] < 0.5;
-                    sh[l] = left ? shl : shr;
-                    zz[l] = o.z0 + (float)(i + l - o.i0) * o.dz;
-                    for (int q = 0; q < 3; ++q) nn[q][l] = left ? R->a[q] : R->b[q];
-                }
-                vf nrm[3] = {vload(nn[0]), vload(nn[1]), vload(nn[2])};
-                put_slow(&o, i, m, vload(zz), vload(sh), nrm, 0);
-            }
-            continue;
-        }
-        ea_setup es;
-        es.theta = th;
-        es.lerp = th < SB_EA_LERP_THETA;
-        es.xl = R->xl;
-        es.inv_w = inv_w[r];
-        es.cth = f_cth[r];
-        es.inv_sth = f_isth[r];
-        es.P[0] = f_P0[r];
-        es.P[1] = f_P1[r];
-        es.Q[0] = f_Q0[r];
-        es.Q[1] = f_Q1[r];
-        ea_steps st = {vset1(f_kap[r]), vset1(f_eh[r]), vset1(f_s8[r]), vset1(f_c64[r]), vset1(f_s64[r])};
-        if (SB_SLOW(&o)) ea_loop_slow(lt, &o, &es, C[r], S[r], &st, R->a, R->b);
-        else if (kd && !ks) ea_loop(lt, &o, &es, C[r], S[r], &st, 1, 0);
-        else if (!kd && ks) ea_loop(lt, &o, &es, C[r], S[r], &st, 0, 1);
-        else if (kd && ks) ea_loop(lt, &o, &es, C[r], S[r], &st, 1, 1);
-        else ea_loop(lt, &o, &es, C[r], S[r], &st, 0, 0);
-    }
+    if (rest) ea_rest(lt, rows, &bt, rest);
 }
 
 const sb_span_kernels SB_KERNELS = {SB_KERNEL_NAME, k_bare, k_gouraud, k_phong, k_ea_rows};
