@@ -82,6 +82,7 @@ typedef struct ea_edge {
     int j;             /* row of the state below, INT_MIN when none (always for NEAREST) */
     int next_anchor;   /* the first anchor row after j */
     sb_v4f n, e, k;    /* 3 channels and a zero lane: one SSE step (bit-identical to scalar) */
+    double cot, sw, hk; /* cot(theta), sin(w), 1 - cos(w) = 2 sin^2(w/2): ea_edge_anchor */
 } ea_edge;
 
 static void ea_edge_init(ea_edge *ed, const sb_wvert *a, const sb_wvert *b) {
@@ -96,6 +97,9 @@ static void ea_edge_init(ea_edge *ed, const sb_wvert *a, const sb_wvert *b) {
     ed->j = INT_MIN;
     double w = ed->sl.mode == SB_SLERP_SIN ? ed->sl.theta * ed->inv_dy : 0.0;
     double s = sin(0.5 * w);
+    ed->cot = ed->sl.mode == SB_SLERP_SIN ? cos(ed->sl.theta) * ed->sl.inv_sin : 0.0;
+    ed->sw = sin(w);
+    ed->hk = 2.0 * s * s;
     float k = (float)(4.0 * s * s);
     ed->k = (sb_v4f){k, k, k, k};
     ed->next_anchor = INT_MIN;
@@ -107,12 +111,30 @@ static void ea_edge_eval_d(const ea_edge *ed, int j, double out[3]) {
     for (int i = 0; i < 3; ++i) out[i] = wa * ed->na[i] + wb * ed->nb[i];
 }
 
+/* The state at row j: n(j) = wa na + wb nb and e = n(j+1) - n(j), from one angle B = t theta:
+ * wb = sin B / sin theta, wa = sin(theta - B) / sin theta = cos B - cot theta sin B, and the
+ * differences to B + w without cancellation (1 - cos w = hk):
+ *   d wb = (cos B sin w - sin B hk) / sin theta,  d wa = -wa hk - (cot theta cos B + sin B) sin w. */
 static void ea_edge_anchor(ea_edge *ed, int j) {
-    double n0[3], n1[3];
-    ea_edge_eval_d(ed, j, n0);
-    ea_edge_eval_d(ed, j + 1, n1);
+    double n0[3], e[3];
+    if (ed->sl.mode == SB_SLERP_SIN) {
+        double t = ((j + 0.5) - ed->ya) * ed->inv_dy, B = t * ed->sl.theta;
+        double sB = sin(B), cB = cos(B);
+        double wb = sB * ed->sl.inv_sin, wa = cB - ed->cot * sB;
+        double db = (cB * ed->sw - sB * ed->hk) * ed->sl.inv_sin;
+        double da = -wa * ed->hk - (ed->cot * cB + sB) * ed->sw;
+        for (int i = 0; i < 3; ++i) {
+            n0[i] = wa * ed->na[i] + wb * ed->nb[i];
+            e[i] = da * ed->na[i] + db * ed->nb[i];
+        }
+    } else {
+        double n1[3];
+        ea_edge_eval_d(ed, j, n0);
+        ea_edge_eval_d(ed, j + 1, n1);
+        for (int i = 0; i < 3; ++i) e[i] = n1[i] - n0[i];
+    }
     ed->n = (sb_v4f){(float)n0[0], (float)n0[1], (float)n0[2], 0.0f};
-    ed->e = (sb_v4f){(float)(n1[0] - n0[0]), (float)(n1[1] - n0[1]), (float)(n1[2] - n0[2]), 0.0f};
+    ed->e = (sb_v4f){(float)e[0], (float)e[1], (float)e[2], 0.0f};
     ed->j = j;
     ed->next_anchor = j + SB_EA_EDGE_ANCHOR;
 }
