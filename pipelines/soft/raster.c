@@ -353,6 +353,18 @@ typedef struct ea_tri {
     ea_edge lng, s01, s12;
 } ea_tri;
 
+/* A thread's EA edges of recently drawn triangles, so that a triangle's edge setup and
+ * recurrence state carry over from one of its blocks to the next (direct-mapped by the
+ * triangle's index; a miss just sets the edges up again). The state a row reads does not
+ * depend on where the recurrence stood before (ea_edge_seek), so neither do the values. */
+#define SB_EA_CACHE 1024
+typedef struct ea_cache_entry {
+    uint32_t tri, frame; /* frame 0: empty (frame_no starts at 1) */
+    ea_tri et;
+} ea_cache_entry;
+
+size_t sb_raster_ea_cache_bytes(void) { return SB_EA_CACHE * sizeof(ea_cache_entry); }
+
 static double edge_x_at(const sb_wvert *a, const sb_wvert *b, double yc) {
     double xa = a->X / 256.0, xb = b->X / 256.0, ya = a->Y / 256.0, yb = b->Y / 256.0;
     return xa + (xb - xa) * ((yc - ya) / (yb - ya));
@@ -430,12 +442,10 @@ static void row_ea_direct(const sb_raster_job *job, const tri_setup *t, ea_tri *
 
 /* ------------------------------------------------------------ the triangle */
 
-static int thread_owns_row(int j, int index, int count) {
-    return (j / SB_ROW_BLOCK) % count == index;
-}
-
-static void raster_triangle(const sb_raster_job *job, const sb_tri *tri, int index, int count,
-                            sb_thread_stats *stats) {
+/* Draws the triangle on rows [rb, re) (one row block). */
+static void raster_triangle(const sb_raster_job *job, uint32_t ti, int rb, int re,
+                            ea_cache_entry *cache, sb_thread_stats *stats) {
+    const sb_tri *tri = &job->ctx->tris[ti];
     const sb_soft *ctx = job->ctx;
     const sb_wvert *v[3] = {&ctx->verts[tri->v[0]], &ctx->verts[tri->v[1]],
                             &ctx->verts[tri->v[2]]};
@@ -443,16 +453,11 @@ static void raster_triangle(const sb_raster_job *job, const sb_tri *tri, int ind
     if (v[1]->Y < v[0]->Y) { const sb_wvert *s = v[0]; v[0] = v[1]; v[1] = s; }
     if (v[2]->Y < v[1]->Y) { const sb_wvert *s = v[1]; v[1] = v[2]; v[2] = s; }
     if (v[1]->Y < v[0]->Y) { const sb_wvert *s = v[0]; v[0] = v[1]; v[1] = s; }
-    int H = ctx->height, W = ctx->width;
+    int W = ctx->width;
     int64_t jb = ceil_div((int64_t)v[0]->Y - 128, 256), je = ceil_div((int64_t)v[2]->Y - 128, 256);
-    if (jb < 0) jb = 0;
-    if (je > H) je = H;
+    if (jb < rb) jb = rb;
+    if (je > re) je = re;
     if (jb >= je) return;
-    /* Skip the triangle early when none of its rows is this thread's. */
-    if (count > 1 && je - jb <= SB_ROW_BLOCK) {
-        int mine = thread_owns_row((int)jb, index, count) || thread_owns_row((int)je - 1, index, count);
-        if (!mine) return;
-    }
     tri_setup t;
     memcpy(t.v, v, sizeof v);
     t.flags = (uint8_t)tri->flags;
@@ -469,26 +474,31 @@ static void raster_triangle(const sb_raster_job *job, const sb_tri *tri, int ind
     t.b2x = -y1 / det;
     t.b2y = x1 / det;
 
-    ea_tri et;
+    ea_tri et_local, *etp = &et_local;
     int is_ea = job->interp == SB_INTERP_EA || job->interp == SB_INTERP_EA_DIRECT;
     if (is_ea) {
-        ea_edge_init(&et.lng, v[0], v[2]);
-        if (v[1]->Y > v[0]->Y) ea_edge_init(&et.s01, v[0], v[1]);
-        if (v[2]->Y > v[1]->Y) ea_edge_init(&et.s12, v[1], v[2]);
+        ea_cache_entry *ce = cache ? &cache[ti % SB_EA_CACHE] : NULL;
+        if (ce && ce->tri == ti && ce->frame == ctx->frame_no) {
+            etp = &ce->et;
+        } else {
+            if (ce) {
+                ce->tri = ti;
+                ce->frame = ctx->frame_no;
+                etp = &ce->et;
+            }
+            ea_edge_init(&etp->lng, v[0], v[2]);
+            if (v[1]->Y > v[0]->Y) ea_edge_init(&etp->s01, v[0], v[1]);
+            if (v[2]->Y > v[1]->Y) ea_edge_init(&etp->s12, v[1], v[2]);
+        }
     }
+
     int jm = (int)ceil_div((int64_t)v[1]->Y - 128, 256); /* rows below use V1->V2 */
     edge_x el, er;
     sb_ea_row batch[SB_EA_BATCH];
     int nbatch = 0;
     int j = (int)jb;
-    while (j < je) {
-        /* Jump to this thread's next block. */
-        if (!thread_owns_row(j, index, count)) {
-            j = (j / SB_ROW_BLOCK + 1) * SB_ROW_BLOCK;
-            continue;
-        }
-        int block_end = (j / SB_ROW_BLOCK + 1) * SB_ROW_BLOCK;
-        if (block_end > je) block_end = (int)je;
+    {
+        int block_end = (int)je;
         /* Within a block, walk the two edges incrementally; re-init at V1's row. */
         int seg_end = (j < jm && jm < block_end) ? jm : block_end;
         for (;;) {
@@ -521,14 +531,14 @@ static void raster_triangle(const sb_raster_job *job, const sb_tri *tri, int ind
                 case SB_INTERP_PHONG: row_phong(job, &t, j, (int)i0, (int)i1, &o); break;
                 case SB_INTERP_PHONG_F64: row_phong_f64(job, &t, j, (int)i0, (int)i1, &o); break;
                 case SB_INTERP_EA:
-                    row_ea(&t, &et, j < jm ? &et.s01 : &et.s12, j, (int)i0, (int)i1, &o,
+                    row_ea(&t, etp, j < jm ? &etp->s01 : &etp->s12, j, (int)i0, (int)i1, &o,
                            &batch[nbatch]);
                     if (++nbatch == SB_EA_BATCH) {
                         job->kernels->ea(&job->light, batch, nbatch);
                         nbatch = 0;
                     }
                     break;
-                case SB_INTERP_EA_DIRECT: row_ea_direct(job, &t, &et, j, (int)i0, (int)i1, &o); break;
+                case SB_INTERP_EA_DIRECT: row_ea_direct(job, &t, etp, j, (int)i0, (int)i1, &o); break;
                 default: break;
                 }
             }
@@ -536,23 +546,27 @@ static void raster_triangle(const sb_raster_job *job, const sb_tri *tri, int ind
             seg_end = block_end;
         }
     }
-    /* The triangle's last EA spans. A batch may hold rows of several blocks and of both
-     * short edges: each row carries its own edge data, and its values do not depend on
-     * the batch it is in. */
+    /* The triangle's last EA spans in the block. A batch may hold rows of both short
+     * edges: each row carries its own edge data, and its values do not depend on the
+     * batch it is in. */
     if (nbatch) job->kernels->ea(&job->light, batch, nbatch);
 }
 
 void sb_raster_rows(const sb_raster_job *job, int index, int count) {
     sb_soft *ctx = job->ctx;
     int W = ctx->width, H = ctx->height;
+    sb_thread_stats *stats = &ctx->stats[index];
+    stats->spans = stats->span_pixels = 0;
+    ea_cache_entry *cache =
+        (job->interp == SB_INTERP_EA || job->interp == SB_INTERP_EA_DIRECT) && index < ctx->ea_cache_count
+            ? ctx->ea_cache[index] : NULL;
     for (int jb = index * SB_ROW_BLOCK; jb < H; jb += count * SB_ROW_BLOCK) {
         int rows = H - jb < SB_ROW_BLOCK ? H - jb : SB_ROW_BLOCK;
         size_t first = (size_t)jb * W, n = (size_t)rows * W;
         for (size_t i = 0; i < n; ++i) ctx->depth[first + i] = 1.0f;
         if (job->flags & SB_SOFT_SKIP) memset(ctx->skip + first, 0, n);
+        size_t b = (size_t)(jb / SB_ROW_BLOCK);
+        for (uint32_t k = ctx->bucket_start[b]; k < ctx->bucket_start[b + 1]; ++k)
+            raster_triangle(job, ctx->bucket_tris[k], jb, jb + rows, cache, stats);
     }
-    sb_thread_stats *stats = &ctx->stats[index];
-    stats->spans = stats->span_pixels = 0;
-    for (size_t i = 0; i < ctx->tri_count; ++i)
-        raster_triangle(job, &ctx->tris[i], index, count, stats);
 }

@@ -140,6 +140,10 @@ void sb_soft_destroy(sb_soft *ctx) {
     free(ctx->clip);
     free(ctx->tris);
     free(ctx->stats);
+    free(ctx->bucket_start);
+    free(ctx->bucket_tris);
+    for (int i = 0; i < ctx->ea_cache_count; ++i) free(ctx->ea_cache[i]);
+    free(ctx->ea_cache);
     free(ctx);
 }
 
@@ -387,6 +391,53 @@ static int geometry(sb_soft *ctx, const sb_scene *scene, int width, int height) 
 
 /* ---------------------------------------------------------------- frames */
 
+/* The rows [j0, j1) a triangle covers at most, clipped to the image (rows whose centre
+ * y_c = j + 1/2 satisfies y_min <= y_c < y_max). */
+static inline int tri_rows(const sb_soft *ctx, const sb_tri *t, int *j0, int *j1) {
+    int32_t y0 = ctx->verts[t->v[0]].Y, y1 = ctx->verts[t->v[1]].Y, y2 = ctx->verts[t->v[2]].Y;
+    int32_t lo = y0 < y1 ? y0 : y1, hi = y0 < y1 ? y1 : y0;
+    if (y2 < lo) lo = y2;
+    if (y2 > hi) hi = y2;
+    /* ceil((Y - 128) / 256) with an arithmetic shift (floor) */
+    int64_t a = ((int64_t)lo - 128 + 255) >> 8, b = ((int64_t)hi - 128 + 255) >> 8;
+    if (a < 0) a = 0;
+    if (b > ctx->height) b = ctx->height;
+    *j0 = (int)a;
+    *j1 = (int)b;
+    return a < b;
+}
+
+/* Buckets the triangles by the row blocks they overlap, in file order (a counting sort
+ * into buffers reused across frames). */
+static int bucket_triangles(sb_soft *ctx) {
+    size_t blocks = (size_t)(ctx->height + SB_ROW_BLOCK - 1) / SB_ROW_BLOCK;
+    if (grow((void **)&ctx->bucket_start, &ctx->bucket_start_cap, blocks + 2, sizeof(uint32_t)))
+        return -1;
+    uint32_t *start = ctx->bucket_start;
+    memset(start, 0, (blocks + 2) * sizeof(uint32_t));
+    size_t total = 0;
+    for (size_t i = 0; i < ctx->tri_count; ++i) {
+        int j0, j1;
+        if (!tri_rows(ctx, &ctx->tris[i], &j0, &j1)) continue;
+        int b0 = j0 / SB_ROW_BLOCK, b1 = (j1 - 1) / SB_ROW_BLOCK;
+        for (int b = b0; b <= b1; ++b) start[b + 2]++;
+        total += (size_t)(b1 - b0 + 1);
+    }
+    if (total > UINT32_MAX || grow((void **)&ctx->bucket_tris, &ctx->bucket_cap, total + 1,
+                                   sizeof(uint32_t)))
+        return -1;
+    for (size_t b = 2; b < blocks + 2; ++b) start[b] += start[b - 1];
+    /* start[b + 1] is now where block b's list begins; fill it, moving it to its end */
+    uint32_t *out = ctx->bucket_tris;
+    for (size_t i = 0; i < ctx->tri_count; ++i) {
+        int j0, j1;
+        if (!tri_rows(ctx, &ctx->tris[i], &j0, &j1)) continue;
+        int b0 = j0 / SB_ROW_BLOCK, b1 = (j1 - 1) / SB_ROW_BLOCK;
+        for (int b = b0; b <= b1; ++b) out[start[b + 1]++] = (uint32_t)i;
+    }
+    return 0;
+}
+
 sb_status sb_soft_render(sb_soft *ctx, const sb_scene *scene, sb_interp interp, int width,
                          int height, unsigned flags) {
     if (width < 1 || height < 1 || width > 16384 || height > 16384) return SB_ERR_SIZE;
@@ -395,6 +446,7 @@ sb_status sb_soft_render(sb_soft *ctx, const sb_scene *scene, sb_interp interp, 
     int rc = geometry(ctx, scene, width, height);
     if (rc == -1) return SB_ERR_NOMEM;
     if (rc == -2) return SB_ERR_SCENE;
+    if (bucket_triangles(ctx)) return SB_ERR_NOMEM;
     sb_raster_job job;
     job.ctx = ctx;
     job.scene = scene;
@@ -407,6 +459,19 @@ sb_status sb_soft_render(sb_soft *ctx, const sb_scene *scene, sb_interp interp, 
     if (pool_start(ctx, threads - 1)) threads = 1;
     if (grow((void **)&ctx->stats, &ctx->stats_cap, (size_t)threads, sizeof(sb_thread_stats)))
         return SB_ERR_NOMEM;
+    if ((interp == SB_INTERP_EA || interp == SB_INTERP_EA_DIRECT) && ctx->ea_cache_count < threads) {
+        void **c = realloc(ctx->ea_cache, (size_t)threads * sizeof *c);
+        if (!c) return SB_ERR_NOMEM;
+        ctx->ea_cache = c;
+        for (; ctx->ea_cache_count < threads; ++ctx->ea_cache_count) {
+            c[ctx->ea_cache_count] = calloc(1, sb_raster_ea_cache_bytes());
+            if (!c[ctx->ea_cache_count]) return SB_ERR_NOMEM;
+        }
+    }
+    if (++ctx->frame_no == 0) { /* wrapped: frame 0 marks an empty cache entry */
+        for (int i = 0; i < ctx->ea_cache_count; ++i) memset(ctx->ea_cache[i], 0, sb_raster_ea_cache_bytes());
+        ctx->frame_no = 1;
+    }
     job.kernels = sb_span_kernels_get();
     job.thread_count = threads;
     ctx->threads = threads;

@@ -82,6 +82,15 @@ struct sb_soft {
     const struct sb_raster_job *job;
     sb_thread_stats *stats; /* one per thread in use */
     size_t stats_cap;
+    /* Triangles by row block, in file order: block b's are bucket_tris[bucket_start[b] ..
+     * bucket_start[b + 1]) (rebuilt each frame into the same buffers). */
+    uint32_t *bucket_start, *bucket_tris;
+    size_t bucket_start_cap, bucket_cap;
+    /* Per thread: the EA edges of recently drawn triangles, carried from block to block
+     * (raster.c; SB_EA_CACHE entries each, made once). */
+    void **ea_cache;
+    int ea_cache_count;
+    unsigned frame_no;
 };
 
 /* The rasterizer's job for one frame (raster.c). */
@@ -95,10 +104,15 @@ typedef struct sb_raster_job {
     const struct sb_span_kernels *kernels;
 } sb_raster_job;
 
-/* Rasterizes every triangle on the rows that belong to thread `index` of `count`
- * (blocks of SB_ROW_BLOCK rows, interleaved), and clears those rows first. */
-#define SB_ROW_BLOCK 16
+/* Rasterizes the rows that belong to thread `index` of `count` (blocks of SB_ROW_BLOCK
+ * rows, interleaved), block by block: a block's rows are cleared, then every triangle
+ * over the block is drawn on them, in file order, while they are in the cache. */
+#ifndef SB_ROW_BLOCK
+#define SB_ROW_BLOCK 32
+#endif
 void sb_raster_rows(const sb_raster_job *job, int index, int count);
+/* The size of one thread's EA edge cache (ctx->ea_cache[i]). */
+size_t sb_raster_ea_cache_bytes(void);
 
 /* Stable slerp pieces shared by the span loops (slerp.c). */
 typedef struct sb_slerp_d {

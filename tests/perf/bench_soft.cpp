@@ -6,7 +6,7 @@
 // PERFORMANCE.md are taken from the summary of one run of this program.
 //
 //   bench_soft [--frames N] [--warmup N] [--threads N] [--lavapipe] [--csv FILE]
-//              [--only fill|ratio|scaling|levels|geo] [--spec]
+//              [--only fill|ratio|scaling|levels|geo|hash] [--spec] [--size N (ratio)]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -29,6 +29,7 @@ namespace {
 
 struct Options {
     int frames = 30, warmup = 3, threads = 1, level = -1; // --level: only this level in "levels"
+    int size = 2048;                                      // --size: the image size of "ratio"
     bool lavapipe = false, spec = false;
     std::string csv, only, interp; // --interp: only this interpolant (for profiling)
 };
@@ -148,7 +149,7 @@ double median_of(std::vector<double> v) {
 // on a 1-thread and a 2-thread context, so that load from other processes on the
 // machine falls on all of them alike; the ratios are medians of the per-round ratios.
 void run_ratios(const Options &opt, std::vector<Cell> &cells) {
-    const int big = 2048;
+    const int big = opt.size;
     sb::Scene sc = make_scene(3, opt.spec, big, big);
     const char *names[] = {"bare", "gouraud", "phong", "ea"};
     sb_soft *ctx[2] = {sb_soft_create(), sb_soft_create()};
@@ -192,6 +193,41 @@ void run_ratios(const Options &opt, std::vector<Cell> &cells) {
     sb_soft_destroy(ctx[1]);
 }
 
+// --only hash: an FNV-1a hash of every output buffer, per scene, interpolant and thread
+// count (to check that a change leaves the image bit-identical, and across threads).
+void run_hashes(const Options &opt) {
+    const char *names[] = {"bare", "gouraud", "phong", "ea", "ea-direct"};
+    for (int level : {0, 3, 5})
+        for (int size : {333, 1024, 2048})
+            for (const char *ip : names)
+                for (int threads : {1, 2, 3})
+                    for (unsigned extra : {0u, unsigned(SB_SOFT_NORMALS | SB_SOFT_SKIP)}) {
+                        if (std::strcmp(ip, "ea-direct") == 0 && (size > 1024 || level > 3)) continue;
+                        sb::Scene sc = make_scene(level, opt.spec, size, size);
+                        sb_soft *ctx = sb_soft_create();
+                        sb_soft_set_threads(ctx, threads);
+                        bool bare = std::strcmp(ip, "bare") == 0;
+                        sb_interp in = bare ? SB_INTERP_GOURAUD : sb_interp_from_name(ip);
+                        unsigned flags = extra | (bare ? unsigned(SB_SOFT_BARE) : 0u);
+                        sb_soft_render(ctx, &sc.desc, in, size, size, flags);
+                        sb_soft_frame fr;
+                        sb_soft_get_frame(ctx, &fr);
+                        uint64_t h = 1469598103934665603ull;
+                        auto mix = [&](const void *p, size_t n) {
+                            const unsigned char *b = static_cast<const unsigned char *>(p);
+                            for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+                        };
+                        size_t n = size_t(size) * size;
+                        mix(fr.shade, n * 4);
+                        mix(fr.depth, n * 4);
+                        if (fr.normals) mix(fr.normals, n * 12);
+                        if (fr.skip) mix(fr.skip, n);
+                        std::printf("hash level %d size %d %-9s threads %d flags %u %016llx\n", level, size, ip,
+                                    threads, extra, (unsigned long long)h);
+                        sb_soft_destroy(ctx);
+                    }
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
@@ -214,6 +250,7 @@ int main(int argc, char **argv) {
         else if (a == "--only") opt.only = next();
         else if (a == "--interp") opt.interp = next();
         else if (a == "--level") opt.level = std::atoi(next().c_str());
+        else if (a == "--size") opt.size = std::atoi(next().c_str());
         else {
             std::fprintf(stderr, "usage: bench_soft [--frames N] [--warmup N] [--threads N] [--lavapipe]\n"
                                  "                  [--spec] [--csv FILE] [--only fill|ratio|scaling|levels|geo]\n");
@@ -259,6 +296,7 @@ int main(int argc, char **argv) {
 #endif
     }
     if (want("ratio")) run_ratios(opt, cells);
+    if (opt.only == "hash") run_hashes(opt);
     if (want("scaling")) {
         sb::Scene sc = make_scene(3, opt.spec, big, big);
         for (int t : {1, 2})
