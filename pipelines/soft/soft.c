@@ -142,6 +142,7 @@ void sb_soft_destroy(sb_soft *ctx) {
     free(ctx->stats);
     free(ctx->bucket_start);
     free(ctx->bucket_tris);
+    free(ctx->bucket_range);
     for (int i = 0; i < ctx->ea_cache_count; ++i) free(ctx->ea_cache[i]);
     free(ctx->ea_cache);
     free(ctx);
@@ -408,20 +409,26 @@ static inline int tri_rows(const sb_soft *ctx, const sb_tri *t, int *j0, int *j1
 }
 
 /* Buckets the triangles by the row blocks they overlap, in file order (a counting sort
- * into buffers reused across frames). */
+ * into buffers reused across frames; the first pass keeps each triangle's block range in
+ * bucket_range). */
 static int bucket_triangles(sb_soft *ctx) {
     size_t blocks = (size_t)(ctx->height + SB_ROW_BLOCK - 1) / SB_ROW_BLOCK;
-    if (grow((void **)&ctx->bucket_start, &ctx->bucket_start_cap, blocks + 2, sizeof(uint32_t)))
+    if (grow((void **)&ctx->bucket_start, &ctx->bucket_start_cap, blocks + 2, sizeof(uint32_t)) ||
+        grow((void **)&ctx->bucket_range, &ctx->bucket_range_cap, ctx->tri_count + 1, sizeof(uint32_t)))
         return -1;
-    uint32_t *start = ctx->bucket_start;
+    uint32_t *start = ctx->bucket_start, *range = ctx->bucket_range;
     memset(start, 0, (blocks + 2) * sizeof(uint32_t));
     size_t total = 0;
     for (size_t i = 0; i < ctx->tri_count; ++i) {
         int j0, j1;
-        if (!tri_rows(ctx, &ctx->tris[i], &j0, &j1)) continue;
-        int b0 = j0 / SB_ROW_BLOCK, b1 = (j1 - 1) / SB_ROW_BLOCK;
-        for (int b = b0; b <= b1; ++b) start[b + 2]++;
-        total += (size_t)(b1 - b0 + 1);
+        if (!tri_rows(ctx, &ctx->tris[i], &j0, &j1)) {
+            range[i] = 0; /* no block */
+            continue;
+        }
+        uint32_t b0 = (uint32_t)(j0 / SB_ROW_BLOCK), b1 = (uint32_t)((j1 - 1) / SB_ROW_BLOCK);
+        range[i] = (b0 << 16) | (b1 - b0 + 1); /* at most 16384 blocks: both fit in 16 bits */
+        for (uint32_t b = b0; b <= b1; ++b) start[b + 2]++;
+        total += b1 - b0 + 1;
     }
     if (total > UINT32_MAX || grow((void **)&ctx->bucket_tris, &ctx->bucket_cap, total + 1,
                                    sizeof(uint32_t)))
@@ -430,10 +437,8 @@ static int bucket_triangles(sb_soft *ctx) {
     /* start[b + 1] is now where block b's list begins; fill it, moving it to its end */
     uint32_t *out = ctx->bucket_tris;
     for (size_t i = 0; i < ctx->tri_count; ++i) {
-        int j0, j1;
-        if (!tri_rows(ctx, &ctx->tris[i], &j0, &j1)) continue;
-        int b0 = j0 / SB_ROW_BLOCK, b1 = (j1 - 1) / SB_ROW_BLOCK;
-        for (int b = b0; b <= b1; ++b) out[start[b + 1]++] = (uint32_t)i;
+        uint32_t b0 = range[i] >> 16, nb = range[i] & 0xFFFFu;
+        for (uint32_t b = b0; b < b0 + nb; ++b) out[start[b + 1]++] = (uint32_t)i;
     }
     return 0;
 }

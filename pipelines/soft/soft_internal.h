@@ -84,8 +84,8 @@ struct sb_soft {
     size_t stats_cap;
     /* Triangles by row block, in file order: block b's are bucket_tris[bucket_start[b] ..
      * bucket_start[b + 1]) (rebuilt each frame into the same buffers). */
-    uint32_t *bucket_start, *bucket_tris;
-    size_t bucket_start_cap, bucket_cap;
+    uint32_t *bucket_start, *bucket_tris, *bucket_range;
+    size_t bucket_start_cap, bucket_cap, bucket_range_cap;
     /* Per thread: the EA edges of recently drawn triangles, carried from block to block
      * (raster.c; SB_EA_CACHE entries each, made once). */
     void **ea_cache;
