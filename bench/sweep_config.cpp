@@ -1,4 +1,5 @@
 #include "sweep_config.hpp"
+#include "toml_util.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -43,18 +44,6 @@ bool exists(const std::string &p) {
     return ::stat(p.c_str(), &st) == 0;
 }
 
-std::string type_name(const toml::node &n) {
-    switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date/time";
-    }
-}
-
 struct P {
     std::string file;
     [[noreturn]] void fail(const std::string &where, const std::string &what) const {
@@ -67,17 +56,17 @@ struct P {
         }
     }
     const toml::array &array(const toml::node &n, const std::string &where) const {
-        if (!n.is_array()) fail(where, "expected an array, got " + type_name(n));
+        if (!n.is_array()) fail(where, "expected an array, got " + toml_type_name(n));
         return *n.as_array();
     }
     int integer(const toml::node &n, const std::string &where, int lo, int hi) const {
-        if (!n.is_integer()) fail(where, "expected an integer, got " + type_name(n));
+        if (!n.is_integer()) fail(where, "expected an integer, got " + toml_type_name(n));
         int64_t v = n.as_integer()->get();
         if (v < lo || v > hi) fail(where, std::to_string(v) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
         return int(v);
     }
     std::string string(const toml::node &n, const std::string &where) const {
-        if (!n.is_string()) fail(where, "expected a string, got " + type_name(n));
+        if (!n.is_string()) fail(where, "expected a string, got " + toml_type_name(n));
         return n.as_string()->get();
     }
     std::vector<std::string> strings(const toml::node &n, const std::string &where,
@@ -234,7 +223,7 @@ SweepConfig load_sweep_config(const std::string &path) {
             if (const toml::node *x = st->get("width")) s.width = p.integer(*x, w + ".width", 1, 16384);
             if (const toml::node *x = st->get("height")) s.height = p.integer(*x, w + ".height", 1, 16384);
             if (const toml::node *x = st->get("diff")) {
-                if (!x->is_boolean()) p.fail(w + ".diff", "expected a boolean, got " + type_name(*x));
+                if (!x->is_boolean()) p.fail(w + ".diff", "expected a boolean, got " + toml_type_name(*x));
                 s.diff = x->as_boolean()->get();
             }
             c.save_images.push_back(s);

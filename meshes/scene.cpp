@@ -8,6 +8,8 @@
 
 #include <toml++/toml.h>
 
+#include "toml_util.hpp"
+
 #include "mesh_io.hpp"
 #include "stages.h"
 
@@ -106,17 +108,7 @@ class Parser {
         return vec<N>(*n, join(where, key));
     }
 
-    static std::string type_name(const toml::node &n) {
-        switch (n.type()) {
-        case toml::node_type::table: return "a table";
-        case toml::node_type::array: return "an array";
-        case toml::node_type::string: return "a string";
-        case toml::node_type::integer: return "an integer";
-        case toml::node_type::floating_point: return "a float";
-        case toml::node_type::boolean: return "a boolean";
-        default: return "a date or time";
-        }
-    }
+    static std::string type_name(const toml::node &n) { return toml_type_name(n); }
 
     const std::string &file() const { return file_; }
 

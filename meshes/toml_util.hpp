@@ -1,0 +1,24 @@
+// meshes/toml_util.hpp: what the TOML readers (scene files here, sweep configs in bench/)
+// share, so their messages read alike.
+#pragma once
+
+#include <string>
+
+#include <toml++/toml.h>
+
+namespace sb {
+
+// "a table", "an array", ...: for messages like "expected a number, got a string".
+inline std::string toml_type_name(const toml::node &n) {
+    switch (n.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    default: return "a date or time";
+    }
+}
+
+} // namespace sb
