@@ -203,7 +203,8 @@ typedef struct frame_geo {
     const sb_scene *scene;
     int width, height;
     int screen;
-    double gx, gy; /* guard band in NDC units */
+    int vertex_shades; /* gouraud: shade each vertex; the others never read it */
+    double gx, gy;     /* guard band in NDC units */
 } frame_geo;
 
 static double plane_dist(const frame_geo *g, int plane, const double p[4]) {
@@ -248,7 +249,9 @@ static void to_window(const frame_geo *g, const cvert *c, sb_wvert *w) {
         w->nd[i] = c->n[i];
         w->n[i] = (float)c->n[i];
     }
-    w->shade = (float)sb_shade_ref(g->scene, c->n);
+    /* Only gouraud reads the vertex shade; computing it for every interpolant cost a pow
+     * per vertex per frame with a specular term. */
+    w->shade = g->vertex_shades ? (float)sb_shade_ref(g->scene, c->n) : 0.0f;
 }
 
 /* Signed area (twice) of the snapped triangle, y down: negative is counter-clockwise
@@ -323,9 +326,9 @@ static int clip_triangle(sb_soft *ctx, const frame_geo *g, const cvert in[3], un
     return 0;
 }
 
-static int geometry(sb_soft *ctx, const sb_scene *scene, int width, int height) {
+static int geometry(sb_soft *ctx, const sb_scene *scene, sb_interp interp, int width, int height) {
     frame_geo g = {scene, width, height, scene->camera.kind == SB_CAMERA_SCREEN,
-                   SB_GUARD_PX / width, SB_GUARD_PX / height};
+                   interp == SB_INTERP_GOURAUD, SB_GUARD_PX / width, SB_GUARD_PX / height};
     size_t total = 0;
     ctx->triangles_in = 0;
     for (size_t m = 0; m < scene->mesh_count; ++m) {
@@ -448,7 +451,7 @@ sb_status sb_soft_render(sb_soft *ctx, const sb_scene *scene, sb_interp interp, 
     if (width < 1 || height < 1 || width > 16384 || height > 16384) return SB_ERR_SIZE;
     if ((unsigned)interp >= SB_INTERP_COUNT) return SB_ERR_SCENE;
     if (ensure_pixels(ctx, width, height, flags)) return SB_ERR_NOMEM;
-    int rc = geometry(ctx, scene, width, height);
+    int rc = geometry(ctx, scene, interp, width, height);
     if (rc == -1) return SB_ERR_NOMEM;
     if (rc == -2) return SB_ERR_SCENE;
     if (bucket_triangles(ctx)) return SB_ERR_NOMEM;
