@@ -333,21 +333,29 @@ void check_topology(const std::vector<uint32_t> &tris, const std::vector<double>
     (void)boundary; // open meshes (holes) are legitimate: not a warning
 }
 
-// Per-corner normals -> MeshData vertices: one output vertex per distinct (vertex, normal).
-void emit(MeshData &m, const std::vector<double> &pos, size_t nv, const std::vector<uint32_t> &tris,
-          const std::vector<double> &cn)
+// The corners (indices into tris) of each vertex, in CSR form: vertex v's corners are
+// corners[start[v] .. start[v+1]).
+void corners_by_vertex(const std::vector<uint32_t> &tris, size_t nv, std::vector<uint32_t> &start,
+                       std::vector<uint32_t> &corners)
 {
-    // Corners grouped by vertex (CSR), so duplicates are searched among a vertex's own corners.
-    std::vector<uint32_t> start(nv + 1, 0), order(tris.size());
+    start.assign(nv + 1, 0);
+    corners.assign(tris.size(), 0);
     for (uint32_t v : tris)
         ++start[v + 1];
     for (size_t i = 0; i < nv; ++i)
         start[i + 1] += start[i];
-    {
-        std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-        for (size_t c = 0; c < tris.size(); ++c)
-            order[fill[tris[c]]++] = uint32_t(c);
-    }
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t c = 0; c < tris.size(); ++c)
+        corners[fill[tris[c]]++] = uint32_t(c);
+}
+
+// Per-corner normals -> MeshData vertices: one output vertex per distinct (vertex, normal).
+void emit(MeshData &m, const std::vector<double> &pos, size_t nv, const std::vector<uint32_t> &tris,
+          const std::vector<double> &cn)
+{
+    // Corners grouped by vertex, so duplicates are searched among a vertex's own corners.
+    std::vector<uint32_t> start, order;
+    corners_by_vertex(tris, nv, start, order);
     m.indices.assign(tris.size(), 0);
     m.positions.reserve(3 * nv);
     m.normals.reserve(3 * nv);
@@ -453,14 +461,8 @@ void build_mesh(MeshData &m, Soup &s, const MeshOptions &opt, const std::string 
             // of its own triangle's normal (angle-weighted), so vertices split across
             // sharper edges. Zero-area triangles take the vertex's smooth normal.
             const double cos_crease = std::cos(*opt.crease_deg * 3.14159265358979323846 / 180.0);
-            std::vector<uint32_t> start(nv + 1, 0), inc(tris.size());
-            for (uint32_t v : tris)
-                ++start[v + 1];
-            for (size_t i = 0; i < nv; ++i)
-                start[i + 1] += start[i];
-            std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-            for (size_t c = 0; c < tris.size(); ++c)
-                inc[fill[tris[c]]++] = uint32_t(c);
+            std::vector<uint32_t> start, inc;
+            corners_by_vertex(tris, nv, start, inc);
             std::vector<V3> fn(nt);
             for (size_t t = 0; t < nt; ++t)
                 fn[t] = face_normal(s.positions.data(), &tris[3 * t]);
