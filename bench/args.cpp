@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 namespace sb {
 
@@ -56,6 +57,12 @@ int Args::get_int(const std::string &key, int fallback, int lo, int hi) const {
         throw RunError(2, command_ + ": " + key + " must be an integer in [" + std::to_string(lo) + ", " +
                               std::to_string(hi) + "], got '" + *v + "'");
     return int(x);
+}
+
+bool asks_help(int argc, char **argv) {
+    for (int i = 1; i < argc; ++i)
+        if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return true;
+    return false;
 }
 
 int run_guarded(const char *command, const std::function<int()> &body) {

@@ -29,6 +29,9 @@ class Args {
     std::set<std::string> seen_;
 };
 
+// True when --help or -h is among a subcommand's arguments (argv[0] is its name).
+bool asks_help(int argc, char **argv);
+
 // Runs a subcommand's body and maps what it throws to SPEC §5's exit codes, printing the
 // one-line message: InputError 2, RunError its own code, anything else 1.
 int run_guarded(const char *command, const std::function<int()> &body);

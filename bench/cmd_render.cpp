@@ -24,11 +24,10 @@ const char kHelp[] =
 
 int sb::cmd_render(int argc, char **argv) {
     return run_guarded("render", [&]() -> int {
-        for (int i = 1; i < argc; ++i)
-            if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+        if (asks_help(argc, argv)) {
                 std::fputs(kHelp, stdout);
                 return 0;
-            }
+        }
         Args args(argc, argv, {"--normals"},
                   {"--scene", "--backend", "--interp", "--width", "--height", "--threads", "--device", "--out"});
         std::string scene_path = args.need("--scene"), out = args.need("--out");

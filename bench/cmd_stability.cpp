@@ -25,11 +25,10 @@ const char kHelp[] =
 
 int sb::cmd_stability(int argc, char **argv) {
     return run_guarded("stability", [&]() -> int {
-        for (int i = 1; i < argc; ++i)
-            if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+        if (asks_help(argc, argv)) {
                 std::fputs(kHelp, stdout);
                 return 0;
-            }
+        }
         Args args(argc, argv, {}, {"--out"});
         std::string dir = args.need("--out");
         struct stat st;

@@ -103,11 +103,10 @@ bool mkdirs(const std::string &dir) {
 
 int sb::cmd_sweep(int argc, char **argv) {
     return run_guarded("sweep", [&]() -> int {
-        for (int i = 1; i < argc; ++i)
-            if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+        if (asks_help(argc, argv)) {
                 std::fputs(kHelp, stdout);
                 return 0;
-            }
+        }
         Args args(argc, argv, {"--resume"}, {"--config", "--out", "--vk-threads"});
         std::string config_path = args.need("--config"), out = args.need("--out");
         bool resume = args.has("--resume");
