@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 import csv
 import datetime as dt
+import hashlib
 import os
 import re
 import subprocess
@@ -199,8 +200,9 @@ def cmd_trials(args) -> None:
     fields = ["scenario", "trial", "measure", "goal", "target", "exit", "summary", "target_ratio",
               "target_interval", "target_verdict", "other_fails", "seconds", "rounds_max",
               "ended_by", "loadavg_start", "loadavg_end", "extra_load", "date",
-              "restart_every", "lavapipe_ratio", "spec"]
+              "restart_every", "lavapipe_ratio", "spec", "build"]
     migrate(path, fields)
+    build_id = hashlib.sha256(BASE.read_bytes()).hexdigest()[:12]  # the baseline executable
     new = not path.exists()
     done: dict[str, int] = {}  # trials already recorded per scenario: numbering continues
     if not new:
@@ -240,7 +242,7 @@ def cmd_trials(args) -> None:
                                extra_load=args.extra_load,
                                date=dt.datetime.utcnow().strftime("%Y-%m-%dT%H:%M:%SZ"),
                                restart_every=re_every.group(1) if re_every else "0",
-                               spec=VARIANTS[variant][0] if variant else "")
+                               spec=VARIANTS[variant][0] if variant else "", build=build_id)
                     w.writerow(rec)
                     f.flush()
                     log(f"trial {trial} {name}: exit {j['exit']} {j['target_verdict']} "
@@ -266,7 +268,8 @@ def migrate(path: Path, fields: list[str]) -> None:
     """Adds the columns a trials.csv written before them lacks: restart_every 0 (those
     comparisons ran one worker per side for the whole run), lavapipe_ratio empty (rejudge
     fills it in from the kept directories), spec "?" (the variant's SB_GATE_SLOWDOWN was
-    not recorded before 2026-12-24; "" is the default build)."""
+    not recorded before 2026-12-24; "" is the default build), build empty (the sha256
+    of the baseline executable was not recorded before 2026-12-24T07:00Z)."""
     if not path.exists():
         return
     recs = list(csv.DictReader(path.open()))
@@ -276,6 +279,7 @@ def migrate(path: Path, fields: list[str]) -> None:
         r.setdefault("restart_every", "0")
         r.setdefault("lavapipe_ratio", "")
         r.setdefault("spec", "?" if r["scenario"] not in ("same", "instr-same") else "")
+        r.setdefault("build", "")  # not recorded before 2026-12-24T07:00Z: several builds
     with path.open("w", newline="") as f:
         w = csv.DictWriter(f, fields)
         w.writeheader()
@@ -369,10 +373,11 @@ def cmd_table(args) -> None:
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     groups: dict[tuple[str, str, str], list[dict[str, str]]] = {}
     for r in trials:
-        key = (r["scenario"], r["extra_load"], r.get("restart_every") or "0", r.get("spec", "?"))
+        key = (r["scenario"], r["extra_load"], r.get("restart_every") or "0", r.get("spec", "?"),
+               r.get("build", ""))
         groups.setdefault(key, []).append(r)
-    for (name, extra, every, rspec), rs in sorted(groups.items(),
-                                                  key=lambda kv: (kv[0][2], kv[0][3] != "?", kv[0][0])):
+    for (name, extra, every, rspec, build), rs in sorted(
+            groups.items(), key=lambda kv: (kv[0][4] != "", kv[0][2], kv[0][3] != "?", kv[0][0])):
         variant = SCENARIOS[name][0]
         true = ""
         if variant:
@@ -398,7 +403,8 @@ def cmd_table(args) -> None:
         lvp = sorted(float(r["lavapipe_ratio"]) for r in rs if r.get("lavapipe_ratio"))
         lvp_s = f"x{lvp[0]:.3f}-x{lvp[-1]:.3f}" if lvp else "-"
         restarts = "never (one worker per side)" if every == "0" else f"{every} rounds"
-        label = name + (f" ({rspec})" if rspec else "")
+        label = name + (f" ({rspec})" if rspec else "") + \
+            (f", build {build}" if build else ", earlier builds")
         lines.append(f"| {label} | {restarts} | {GOALS.get(name, '')} | {true or '-'} | {load} | {len(rs)} "
                      f"| {flagged} | {inconcl} | {passed} | {others} | {lvp_s} | {met}/{len(rs)} "
                      f"| {secs[len(secs) // 2]:.0f} s, {secs[-1]:.0f} s |")

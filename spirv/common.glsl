@@ -17,6 +17,12 @@ vec4 clip_position(vec4 p) { return HOST_TRANSFORM ? p : draw.mvp * vec4(p.xyz, 
 // guarded by the caller.
 vec2 window_xy(vec4 clip, float w) { return (clip.xy / w) * frame.viewport.xy + frame.viewport.zw; }
 
+// The fragment's pixel centre in window (image) coordinates, those of window_xy(): the
+// image sits at (FB_ORIGIN_X, FB_ORIGIN_Y) in the framebuffer (vk_pipeline.hpp,
+// fb_origin()). Exact in float: both terms are on the 1/2-px grid and below 2^16. A macro:
+// gl_FragCoord exists in fragment shaders only, and every stage includes this file.
+#define image_xy() (gl_FragCoord.xy - vec2(FB_ORIGIN_X, FB_ORIGIN_Y))
+
 // SPEC §2: shade(N) = ka + kd max(0, N.L) + ks max(0, N.H)^shininess. The terms are
 // specialised away when their coefficient is 0.
 float shade(vec3 n) {

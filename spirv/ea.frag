@@ -61,7 +61,7 @@ void main() {
         float len = length(g_normal);
         n = len >= SB_PHONG_MIN_LENGTH ? g_normal / len : g_n0;
     } else {
-        n = ea_normal(gl_FragCoord.xy);
+        n = ea_normal(image_xy());
     }
     out_shade = vec4(shade(n), 1.0, 0.0, 1.0);
 #ifdef SB_NORMALS

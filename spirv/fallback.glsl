@@ -43,7 +43,7 @@ struct TriangleAt {
 };
 
 TriangleAt triangle_at_fragment() {
-    vec2 p = gl_FragCoord.xy;
+    vec2 p = image_xy();
     vec2 win[3];
     TriangleAt t;
     for (int k = 0; k < 3; ++k) {

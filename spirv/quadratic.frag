@@ -25,7 +25,8 @@ layout(location = 1) out vec4 out_normal;
 
 void main() {
     // Both exact in float: pixel centres and o are on the 1/256 grid (poly.glsl).
-    float u = gl_FragCoord.x - g_o.x, v = gl_FragCoord.y - g_o.y;
+    vec2 p = image_xy();
+    float u = p.x - g_o.x, v = p.y - g_o.y;
     vec3 b = g_b + g_gx * u + g_gy * v;
     float q = dot(g_s, b * (2.0 * b - 1.0)) + 4.0 * dot(g_m, vec3(b.x * b.y, b.y * b.z, b.x * b.z));
     out_shade = vec4(g_o.z != 0.0 ? g_o.w : q, 1.0, 0.0, 1.0);

@@ -23,6 +23,10 @@
 #define SB_SPEC_POS_STRIDE 5
 #define SB_SPEC_NRM_STRIDE 6
 #define SB_SPEC_NRM_OFFSET 7
+// Where the image's pixel (0, 0) sits in the framebuffer (vk_pipeline.hpp, fb_origin()):
+// gl_FragCoord minus this is the image (window) position of SPEC §1.
+#define SB_SPEC_FB_ORIGIN_X 8
+#define SB_SPEC_FB_ORIGIN_Y 9
 
 // Descriptor set 0.
 #define SB_BINDING_FRAME 0     // uniform SbFrame
@@ -97,6 +101,8 @@ layout(constant_id = SB_SPEC_HOST_TRANSFORM) const bool HOST_TRANSFORM = true;
 layout(constant_id = SB_SPEC_POS_STRIDE) const int POS_STRIDE = SB_POSITION_FLOATS;
 layout(constant_id = SB_SPEC_NRM_STRIDE) const int NRM_STRIDE = SB_NORMAL_FLOATS;
 layout(constant_id = SB_SPEC_NRM_OFFSET) const int NRM_OFFSET = 0;
+layout(constant_id = SB_SPEC_FB_ORIGIN_X) const int FB_ORIGIN_X = 0;
+layout(constant_id = SB_SPEC_FB_ORIGIN_Y) const int FB_ORIGIN_Y = 0;
 #endif
 
 #endif

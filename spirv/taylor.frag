@@ -32,7 +32,8 @@ double poly(dvec4 t0, dvec2 t1, double u, double v) {
 
 void main() {
     // Both exact in float: pixel centres and o are on the 1/256 grid (poly.glsl).
-    double u = double(gl_FragCoord.x - g_o.x), v = double(gl_FragCoord.y - g_o.y);
+    vec2 p = image_xy();
+    double u = double(p.x - g_o.x), v = double(p.y - g_o.y);
     float s = 0.0;
     if (HAS_KA) s += frame.material.x;
     if (HAS_KD) s += max(0.0, float(poly(g_l0, g_l1, u, v)));

@@ -26,7 +26,8 @@ void main() {
     vec4 o = vec4(c[0], c[1], c[2], c[3]);
     vec4 l0 = vec4(c[4], c[5], c[6], c[7]), h0 = vec4(c[10], c[11], c[12], c[13]);
     vec2 l1 = vec2(c[8], c[9]), h1 = vec2(c[14], c[15]);
-    float u = gl_FragCoord.x - o.x, v = gl_FragCoord.y - o.y;
+    vec2 p = image_xy();
+    float u = p.x - o.x, v = p.y - o.y;
     float s = 0.0;
     if (HAS_KA) s += frame.material.x;
     if (HAS_KD) s += max(0.0, poly(l0, l1, u, v));

@@ -116,6 +116,8 @@ struct Variant {
     enum class Target { r32f_depth, rg32f, rgba32f } target = Target::r32f_depth;
     bool clear_colour = false; // r32f_depth: clear the shade target anyway
     bool guard_band = true;    // false: the viewport is the image (lavapipe clips at its border)
+    bool fb_margin = true;     // false: the image at the framebuffer's origin, not a tile in
+                               // (shows llvmpipe's single-tile overflow: vk_pipeline.hpp)
     bool interleaved = false;  // one vertex stream (position, normal) instead of two
     enum class Indices { u32, u16, none } indices = Indices::u32; // u16 where it fits; none: a triangle soup
     bool force_exact_fallback = false; // compile fallback.glsl's exact path in even where the

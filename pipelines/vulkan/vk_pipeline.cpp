@@ -2,6 +2,8 @@
 // and the graphics pipeline of one interpolant.
 #include "vk_pipeline.hpp"
 
+#include <algorithm>
+
 #include "shared.h"
 #include "vk_check.hpp"
 #include "vk_shaders.hpp"
@@ -50,14 +52,23 @@ double viewport_span(double image, double max_dim, const float bounds[2]) {
 
 } // namespace
 
-Viewport make_viewport(const VkPhysicalDeviceLimits &l, int width, int height, bool guard_band) {
+int fb_origin(const VkPhysicalDeviceLimits &l, int width, int height) {
+    uint32_t max_w = std::min({l.maxImageDimension2D, l.maxFramebufferWidth, l.maxViewportDimensions[0]});
+    uint32_t max_h = std::min({l.maxImageDimension2D, l.maxFramebufferHeight, l.maxViewportDimensions[1]});
+    // Both axes or neither: a margin in one only leaves the fault in the other.
+    bool room = uint64_t(width) + kFbOriginTile <= max_w && uint64_t(height) + kFbOriginTile <= max_h;
+    return room ? kFbOriginTile : 0;
+}
+
+Viewport make_viewport(const VkPhysicalDeviceLimits &l, int width, int height, bool guard_band, bool fb_margin) {
     double pw = guard_band ? viewport_span(width, l.maxViewportDimensions[0], l.viewportBoundsRange) : width;
     double ph = guard_band ? viewport_span(height, l.maxViewportDimensions[1], l.viewportBoundsRange) : height;
     Viewport v;
     // Vulkan maps x_w = x_ndc width/2 + x + width/2, and the same in y. Upright (SPEC §1) by
     // height = -ph, with y = H/2 + ph/2: then s = (pw/2, -ph/2) and t = (W/2, H/2).
-    v.x = float(0.5 * width - 0.5 * pw);
-    v.y = float(0.5 * height + 0.5 * ph);
+    v.ox = v.oy = fb_margin ? fb_origin(l, width, height) : 0;
+    v.x = float(v.ox + 0.5 * width - 0.5 * pw);
+    v.y = float(v.oy + 0.5 * height + 0.5 * ph);
     v.width = float(pw);
     v.height = float(-ph);
     v.sx = 0.5 * pw;
@@ -125,18 +136,21 @@ void create_pipeline(VkDevice d, PipelineObjects &p, const PipelineDesc &desc, V
     // The fallback's view of the vertex streams: floats per position, per normal, and the
     // normal's offset (one interleaved stream, or two).
     const uint32_t interleaved_stride = SB_POSITION_FLOATS + SB_NORMAL_FLOATS;
-    uint32_t spec_values[7] = {desc.has_ka,
+    uint32_t spec_values[9] = {desc.has_ka,
                                desc.has_kd,
                                desc.has_ks,
                                desc.host_transform,
                                desc.interleaved ? interleaved_stride : SB_POSITION_FLOATS,
                                desc.interleaved ? interleaved_stride : SB_NORMAL_FLOATS,
-                               desc.interleaved ? uint32_t(SB_POSITION_FLOATS) : 0u};
-    const uint32_t ids[7] = {SB_SPEC_HAS_KA,     SB_SPEC_HAS_KD,     SB_SPEC_HAS_KS,    SB_SPEC_HOST_TRANSFORM,
-                             SB_SPEC_POS_STRIDE, SB_SPEC_NRM_STRIDE, SB_SPEC_NRM_OFFSET};
-    VkSpecializationMapEntry entries[7];
-    for (uint32_t i = 0; i < 7; ++i) entries[i] = {ids[i], 4 * i, sizeof(uint32_t)};
-    VkSpecializationInfo spec{7, entries, sizeof spec_values, spec_values};
+                               desc.interleaved ? uint32_t(SB_POSITION_FLOATS) : 0u,
+                               uint32_t(desc.viewport.ox),
+                               uint32_t(desc.viewport.oy)};
+    const uint32_t ids[9] = {SB_SPEC_HAS_KA,         SB_SPEC_HAS_KD,      SB_SPEC_HAS_KS,
+                             SB_SPEC_HOST_TRANSFORM, SB_SPEC_POS_STRIDE,  SB_SPEC_NRM_STRIDE,
+                             SB_SPEC_NRM_OFFSET,     SB_SPEC_FB_ORIGIN_X, SB_SPEC_FB_ORIGIN_Y};
+    VkSpecializationMapEntry entries[9];
+    for (uint32_t i = 0; i < 9; ++i) entries[i] = {ids[i], 4 * i, sizeof(uint32_t)};
+    VkSpecializationInfo spec{9, entries, sizeof spec_values, spec_values};
 
     PipelineShaders sh = shaders_for(desc.pipeline, desc.normals, desc.exact_fallback, desc.primid_route);
     VkShaderModule modules[3] = {};
@@ -188,7 +202,7 @@ void create_pipeline(VkDevice d, PipelineObjects &p, const PipelineDesc &desc, V
         // for triangles clipped at an image corner (fallback.glsl).
         const Viewport &v = desc.viewport;
         VkViewport viewport{v.x, v.y, v.width, v.height, 0.0f, 1.0f};
-        VkRect2D scissor{{0, 0}, {uint32_t(desc.width), uint32_t(desc.height)}};
+        VkRect2D scissor{{v.ox, v.oy}, {uint32_t(desc.width), uint32_t(desc.height)}};
         VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
         vp.viewportCount = 1;
         vp.pViewports = &viewport;

@@ -17,7 +17,24 @@ constexpr VkShaderStageFlags kShaderStages =
 // (16384 on lavapipe), at least the image (else the image itself); with guard_band false,
 // the image. A power-of-two scale makes the host's snapped window positions exact
 // (vk_scene.cpp), and the guard band keeps lavapipe from clipping at the image border.
-Viewport make_viewport(const VkPhysicalDeviceLimits &l, int width, int height, bool guard_band);
+// fb_margin: the image at fb_origin() (below); false, at the framebuffer's origin.
+Viewport make_viewport(const VkPhysicalDeviceLimits &l, int width, int height, bool guard_band, bool fb_margin);
+
+// Where the image's pixel (0, 0) sits in the framebuffer: one llvmpipe tile (64 px) in from
+// its top-left corner in x and y, where the device's limits leave room (else 0, and the
+// fault below can show). The framebuffer is the image plus that margin; nothing is drawn
+// in the margin (the scissor is the image) and it is never read.
+//
+// Why (issue 17, pipelines/vulkan/README.md "Triangles that reach far past the origin"):
+// Mesa 22.3's llvmpipe bins a triangle whose bounding box, clamped at the framebuffer's
+// origin, lies inside one 64-px tile to the single-tile rasterizers, which evaluate every
+// edge over the whole box in 32 bits. A triangle that reaches far to the left of or above
+// the framebuffer's origin (its far edge some 2,900 px away) with only a corner inside the
+// first tile then overflows and draws nothing at all. With the image a tile in, any
+// triangle that reaches the image and past the framebuffer's origin spans two tiles and
+// takes the 64-bit binning path, which keeps only the edges that cross each tile.
+constexpr int kFbOriginTile = 64;
+int fb_origin(const VkPhysicalDeviceLimits &l, int width, int height);
 
 struct PipelineObjects {
     VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;

@@ -74,7 +74,7 @@ struct Renderer::State {
 };
 
 void Renderer::State::upload(const sb_scene &scene) {
-    Viewport vp = make_viewport(c.props.limits, width, height, variant.guard_band);
+    Viewport vp = make_viewport(c.props.limits, width, height, variant.guard_band, variant.fb_margin);
     geo = build_geometry(scene, width, height, vp, variant.host_transform);
     soup = variant.indices == Variant::Indices::none;
     u16 = variant.indices == Variant::Indices::u16 && geo.stream_vertices <= 65535;
@@ -187,7 +187,7 @@ void Renderer::State::record() {
     VkRenderPassBeginInfo rpb{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
     rpb.renderPass = targets.render_pass;
     rpb.framebuffer = targets.framebuffer;
-    rpb.renderArea = {{0, 0}, {uint32_t(width), uint32_t(height)}};
+    rpb.renderArea = {{geo.vp.ox, geo.vp.oy}, {uint32_t(width), uint32_t(height)}};
     rpb.clearValueCount = n_colour + 1;
     rpb.pClearValues = clears;
     vkCmdBeginRenderPass(cmd_frame, &rpb, VK_SUBPASS_CONTENTS_INLINE);
@@ -212,6 +212,7 @@ void Renderer::State::record() {
     VK_CHECK(vkBeginCommandBuffer(cmd_read, &bi));
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageOffset = {geo.vp.ox, geo.vp.oy, 0};
     region.imageExtent = {uint32_t(width), uint32_t(height), 1};
     vkCmdCopyImageToBuffer(cmd_read, targets.colour.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                            targets.read_colour.buffer, 1, &region);
@@ -279,7 +280,8 @@ Renderer::Renderer(Context &ctx, const sb_scene &scene, Pipeline pipeline, int w
                              s_->c.info.name + "' lacks");
     check_target_size(s_->c, width, height, variant.target);
     s_->upload(scene);
-    create_targets(s_->c, s_->targets, width, height, want_normals, variant.target, variant.clear_colour);
+    create_targets(s_->c, s_->targets, width, height, s_->geo.vp.ox, s_->geo.vp.oy, want_normals, variant.target,
+                   variant.clear_colour);
     s_->make_pipeline(scene);
     s_->record();
 }

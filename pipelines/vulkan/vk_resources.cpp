@@ -135,14 +135,15 @@ void check_target_size(const Context::State &c, int width, int height, Variant::
                              " MiB)");
 }
 
-void create_targets(Context::State &c, Targets &t, int width, int height, bool want_normals, Variant::Target kind,
-                    bool clear_colour) {
+void create_targets(Context::State &c, Targets &t, int width, int height, int ox, int oy, bool want_normals,
+                    Variant::Target kind, bool clear_colour) {
     t.kind = kind;
     const VkImageUsageFlags colour_usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     const VkFormat shade = shade_format(kind);
-    create_image(c, t.colour, width, height, shade, colour_usage, VK_IMAGE_ASPECT_COLOR_BIT);
-    if (want_normals) create_image(c, t.normal, width, height, kNormalFormat, colour_usage, VK_IMAGE_ASPECT_COLOR_BIT);
-    create_image(c, t.depth, width, height, kDepthFormat,
+    const int fw = width + ox, fh = height + oy; // the framebuffer
+    create_image(c, t.colour, fw, fh, shade, colour_usage, VK_IMAGE_ASPECT_COLOR_BIT);
+    if (want_normals) create_image(c, t.normal, fw, fh, kNormalFormat, colour_usage, VK_IMAGE_ASPECT_COLOR_BIT);
+    create_image(c, t.depth, fw, fh, kDepthFormat,
                  VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | (t.depth_read() ? VK_IMAGE_USAGE_TRANSFER_SRC_BIT : 0),
                  VK_IMAGE_ASPECT_DEPTH_BIT);
     create_buffer(c, t.read_colour, target_bytes(width, height, shade_bytes(kind)), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
@@ -217,8 +218,8 @@ void create_targets(Context::State &c, Targets &t, int width, int height, bool w
     fbi.renderPass = t.render_pass;
     fbi.attachmentCount = n_colour + 1;
     fbi.pAttachments = views;
-    fbi.width = uint32_t(width);
-    fbi.height = uint32_t(height);
+    fbi.width = uint32_t(fw);
+    fbi.height = uint32_t(fh);
     fbi.layers = 1;
     VK_CHECK(vkCreateFramebuffer(c.device, &fbi, nullptr, &t.framebuffer));
 }

@@ -58,8 +58,10 @@ struct Targets {
 
 // Throws Failure(2) for an image the device cannot render (SPEC §5: bad input).
 void check_target_size(const Context::State &c, int width, int height, Variant::Target kind);
-void create_targets(Context::State &c, Targets &t, int width, int height, bool normals, Variant::Target kind,
-                    bool clear_colour);
+// The attachments are the image plus the margin (ox, oy) of fb_origin() (vk_pipeline.hpp);
+// the read buffers hold the image only.
+void create_targets(Context::State &c, Targets &t, int width, int height, int ox, int oy, bool normals,
+                    Variant::Target kind, bool clear_colour);
 void destroy_targets(VkDevice d, Targets &t);
 
 } // namespace sb::vk

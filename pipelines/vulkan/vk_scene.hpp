@@ -22,6 +22,7 @@ struct Viewport {
     float x = 0, y = 0, width = 0, height = 0;
     double sx = 1, sy = -1, tx = 0, ty = 0;
     double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+    int ox = 0, oy = 0; // fb_origin(): the image's pixel (0, 0) in the framebuffer
 };
 
 struct DrawCall {

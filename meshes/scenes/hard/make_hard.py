@@ -140,6 +140,24 @@ def main():
                  [1.0, 5.6, 0.5], [200.0, 5.7, 0.5], [1.0, 5.9, 0.5],
                  [1.0, 6.5, 0.5], [250.0, 6.5, 0.5], [1.0, 6.50390625, 0.5]],
                 [na, nb, nc] * 3, [[0, 1, 2], [3, 4, 5], [6, 7, 8]])])
+    # --- far corners: a triangle reaching thousands of px past the framebuffer's origin
+    # (left and above the image) with only a corner inside the image. Mesa 22.3's llvmpipe
+    # bins one whose box, clamped at the origin, fits in a 64-px tile to its single-tile
+    # rasterizers, which overflow 32 bits on the far edge and draw nothing
+    # (pipelines/vulkan/vk_pipeline.hpp, fb_origin(); issue 17's 3,000 triangles).
+    fa, fb = pair(math.radians(60.0))
+    fc = unit([0.0, 0.8, 0.6])
+    for name, size, corner, covered, why in (
+            ("corner-far-16", (12, 14), (6.5, 7.5), 42, "a 16-px block (3 edges)"),
+            ("corner-far-tile", (48, 48), (40.5, 40.5), 1600, "one tile (3 edges)"),
+            ("corner-far-scissor", (12, 14), (13.5, 7.5), 84, "a 16-px block with a scissor edge")):
+        x, y = corner
+        write(name, size, ["ea", "cross", "covered=%d" % covered],
+              "a right triangle with 3000-px legs running left and up from (%g, %g): only the "
+              "corner is in the image,\n%s; lavapipe drew nothing before the image sat a tile "
+              "into the framebuffer." % (x, y, why),
+              [mesh([[x, y, 0.5], [x - 3000.0, y, 0.5], [x, y - 3000.0, 0.5]], [fa, fb, fc],
+                    [[0, 1, 2]])])
     # --- degenerate triangles
     write("degenerate", (32, 32), ["cross", "covered=0"],
           "zero area (one point), collinear points, a repeated vertex, two vertices closer than "
