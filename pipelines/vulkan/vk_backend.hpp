@@ -116,9 +116,11 @@ struct Variant {
     enum class Target { r32f_depth, rg32f, rgba32f } target = Target::r32f_depth;
     bool clear_colour = false; // r32f_depth: clear the shade target anyway
     bool guard_band = true;    // false: the viewport is the image (lavapipe clips at its border)
-    bool fb_margin = true;     // false: the image at the framebuffer's origin, not a tile in
-                               // (shows llvmpipe's single-tile overflow: vk_pipeline.hpp)
-    bool interleaved = false;  // one vertex stream (position, normal) instead of two
+    // The image one 64-px tile into the framebuffer (vk_pipeline.hpp, place_image()): where
+    // a triangle could trip llvmpipe's single-tile overflow (automatic), always, or never
+    // (shows the fault: the hard cases corner-far-* then fail).
+    enum class FbMargin { automatic, always, never } fb_margin = FbMargin::automatic;
+    bool interleaved = false;                                     // one vertex stream (position, normal) instead of two
     enum class Indices { u32, u16, none } indices = Indices::u32; // u16 where it fits; none: a triangle soup
     bool force_exact_fallback = false; // compile fallback.glsl's exact path in even where the
                                        // host shows it cannot fire (as before issue 15)

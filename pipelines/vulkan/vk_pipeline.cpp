@@ -60,15 +60,20 @@ int fb_origin(const VkPhysicalDeviceLimits &l, int width, int height) {
     return room ? kFbOriginTile : 0;
 }
 
-Viewport make_viewport(const VkPhysicalDeviceLimits &l, int width, int height, bool guard_band, bool fb_margin) {
+void place_image(Viewport &v, int origin) {
+    v.x += float(origin - v.ox);
+    v.y += float(origin - v.oy);
+    v.ox = v.oy = origin;
+}
+
+Viewport make_viewport(const VkPhysicalDeviceLimits &l, int width, int height, bool guard_band) {
     double pw = guard_band ? viewport_span(width, l.maxViewportDimensions[0], l.viewportBoundsRange) : width;
     double ph = guard_band ? viewport_span(height, l.maxViewportDimensions[1], l.viewportBoundsRange) : height;
     Viewport v;
     // Vulkan maps x_w = x_ndc width/2 + x + width/2, and the same in y. Upright (SPEC §1) by
     // height = -ph, with y = H/2 + ph/2: then s = (pw/2, -ph/2) and t = (W/2, H/2).
-    v.ox = v.oy = fb_margin ? fb_origin(l, width, height) : 0;
-    v.x = float(v.ox + 0.5 * width - 0.5 * pw);
-    v.y = float(v.oy + 0.5 * height + 0.5 * ph);
+    v.x = float(0.5 * width - 0.5 * pw);
+    v.y = float(0.5 * height + 0.5 * ph);
     v.width = float(pw);
     v.height = float(-ph);
     v.sx = 0.5 * pw;

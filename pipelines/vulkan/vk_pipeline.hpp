@@ -17,24 +17,28 @@ constexpr VkShaderStageFlags kShaderStages =
 // (16384 on lavapipe), at least the image (else the image itself); with guard_band false,
 // the image. A power-of-two scale makes the host's snapped window positions exact
 // (vk_scene.cpp), and the guard band keeps lavapipe from clipping at the image border.
-// fb_margin: the image at fb_origin() (below); false, at the framebuffer's origin.
-Viewport make_viewport(const VkPhysicalDeviceLimits &l, int width, int height, bool guard_band, bool fb_margin);
+// The image at the framebuffer's origin (ox = oy = 0); place_image() may move it.
+Viewport make_viewport(const VkPhysicalDeviceLimits &l, int width, int height, bool guard_band);
 
-// Where the image's pixel (0, 0) sits in the framebuffer: one llvmpipe tile (64 px) in from
-// its top-left corner in x and y, where the device's limits leave room (else 0, and the
-// fault below can show). The framebuffer is the image plus that margin; nothing is drawn
-// in the margin (the scissor is the image) and it is never read.
+// The far-corner margin (issue 17; pipelines/vulkan/README.md, "Triangles that reach far
+// past the framebuffer's origin"). Mesa 22.3's llvmpipe bins a triangle whose bounding box,
+// clamped at the framebuffer's origin, lies inside one 64-px tile to its single-tile
+// rasterizers, which hold every edge of the whole box in 32 bits. A triangle that reaches
+// about 2,900 px to the left of or above the origin with only a corner in the first tile
+// overflows there and draws nothing. With the image one tile in from the framebuffer's
+// top-left corner, such a triangle spans two tiles and takes the 64-bit binning path, which
+// keeps only the edges that cross each tile.
 //
-// Why (issue 17, pipelines/vulkan/README.md "Triangles that reach far past the origin"):
-// Mesa 22.3's llvmpipe bins a triangle whose bounding box, clamped at the framebuffer's
-// origin, lies inside one 64-px tile to the single-tile rasterizers, which evaluate every
-// edge over the whole box in 32 bits. A triangle that reaches far to the left of or above
-// the framebuffer's origin (its far edge some 2,900 px away) with only a corner inside the
-// first tile then overflows and draws nothing at all. With the image a tile in, any
-// triangle that reaches the image and past the framebuffer's origin spans two tiles and
-// takes the 64-bit binning path, which keeps only the edges that cross each tile.
-constexpr int kFbOriginTile = 64;
+// The margin costs accuracy elsewhere: llvmpipe evaluates attributes from their value at the
+// framebuffer's origin, 64 px further away, so a tiny or sliver triangle's steep planes
+// round worse (the 3,000 triangles' worst shade 2.8e-4 -> 9.5e-4, still within SPEC's
+// 2e-3). So the renderer places the image in by the margin only when the scene has a
+// triangle that could trip the fault (SceneGeometry::far_corner), or when asked.
+// The margin the device's limits leave room for: kFbOriginTile, or 0 (in both axes).
 int fb_origin(const VkPhysicalDeviceLimits &l, int width, int height);
+// Moves the image to (origin, origin) in the framebuffer: the VkViewport's x, y and ox, oy
+// (the scissor, the render area, the readback and the shaders' FB_ORIGIN follow ox, oy).
+void place_image(Viewport &v, int origin);
 
 struct PipelineObjects {
     VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;

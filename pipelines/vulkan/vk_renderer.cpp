@@ -74,8 +74,11 @@ struct Renderer::State {
 };
 
 void Renderer::State::upload(const sb_scene &scene) {
-    Viewport vp = make_viewport(c.props.limits, width, height, variant.guard_band, variant.fb_margin);
+    Viewport vp = make_viewport(c.props.limits, width, height, variant.guard_band);
     geo = build_geometry(scene, width, height, vp, variant.host_transform);
+    using M = Variant::FbMargin;
+    if (variant.fb_margin == M::always || (variant.fb_margin == M::automatic && geo.far_corner))
+        place_image(geo.vp, fb_origin(c.props.limits, width, height));
     soup = variant.indices == Variant::Indices::none;
     u16 = variant.indices == Variant::Indices::u16 && geo.stream_vertices <= 65535;
     size_t n = soup ? geo.indices.size() : geo.stream_vertices;

@@ -164,6 +164,20 @@ bool outside_viewport_window(const Viewport &v, const float p[4]) {
     return x < v.x0 || x > v.x1 || y < v.y0 || y > v.y1;
 }
 
+// SceneGeometry::far_corner for a window-form triangle (x, y on the host's 1/256 grid; with
+// option B the host's positions stand in for the GPU's, within float rounding).
+bool far_corner(const Viewport &vp, const std::vector<float> &form, const uint32_t v[3]) {
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    for (int k = 0; k < 3; ++k) {
+        const float *p = &form[4 * size_t(v[k])];
+        double w[2] = {double(p[0]) * vp.sx + vp.tx, double(p[1]) * vp.sy + vp.ty};
+        for (int i = 0; i < 2; ++i) lo[i] = std::min(lo[i], w[i]), hi[i] = std::max(hi[i], w[i]);
+    }
+    bool past_origin = lo[0] < 0 || lo[1] < 0;
+    bool first_tile = hi[0] < kFbOriginTile && hi[1] < kFbOriginTile;
+    return past_origin && first_tile && std::hypot(hi[0] - lo[0], hi[1] - lo[1]) >= kFarCornerReach;
+}
+
 bool outside_viewport_clip(const float p[4]) { return !(p[3] > 0) || std::fabs(p[0]) > p[3] || std::fabs(p[1]) > p[3]; }
 
 } // namespace
@@ -240,6 +254,7 @@ SceneGeometry build_geometry(const sb_scene &scene, int width, int height, const
             uint32_t v[3];
             for (int k = 0; k < 3; ++k) v[k] = uint32_t(base + mesh.indices[3 * t + k]);
             bool all_window = g.window_form[v[0]] && g.window_form[v[1]] && g.window_form[v[2]];
+            bool windowed = all_window;             // the host holds all three window positions
             if (!host_transform) all_window = true; // option B: the GPU clips everything itself
             for (int k = 0; k < 3; ++k) {
                 const float *p = &form[4 * v[k]];
@@ -254,6 +269,7 @@ SceneGeometry build_geometry(const sb_scene &scene, int width, int height, const
             }
             if (g.clipped[i_at / 3]) g.beyond_viewport = true;
             if (!all_window) ++g.clip_form_triangles;
+            if (!g.far_corner) g.far_corner = !windowed || g.clipped[i_at / 3] || far_corner(vp, form, v);
             if (!g.phong_rule && dist2_to_origin(&eye_n[3 * v[0]], &eye_n[3 * v[1]], &eye_n[3 * v[2]]) < 1e-6)
                 g.phong_rule = true;
             i_at += 3;

@@ -18,6 +18,8 @@ namespace sb::vk {
 // The VkViewport and the mapping it makes: window = ndc * s + t, centred on the image
 // (t = W/2, H/2; sy < 0 for the upright image, SPEC §1). [x0, x1] x [y0, y1] is the window
 // rectangle it covers: beyond it lavapipe clips.
+constexpr int kFbOriginTile = 64; // llvmpipe's tile: the far-corner margin (vk_pipeline.hpp)
+
 struct Viewport {
     float x = 0, y = 0, width = 0, height = 0;
     double sx = 1, sy = -1, tx = 0, ty = 0;
@@ -60,7 +62,18 @@ struct SceneGeometry {
     bool phong_rule = false;       // a triangle's eye normals have a convex hull within 1e-3 of 0
     bool beyond_viewport = false;  // a triangle reaches beyond the viewport (lavapipe clips it)
     std::vector<uint32_t> clipped; // per triangle in file order: 1 where it does (SB_BINDING_CLIPPED)
+    // A triangle that could trip llvmpipe's single-tile overflow with the image at the
+    // framebuffer's origin (vk_pipeline.hpp, place_image()): its window box reaches left of
+    // or above the image, stays inside the first 64-px tile, and spans at least
+    // kFarCornerReach px corner to corner; or any triangle lavapipe clips itself (its new
+    // vertices are not known here).
+    bool far_corner = false;
 };
+
+// The far-corner test's reach: the overflow needs an edge constant of 2^39 in llvmpipe's
+// 1/256-px units, (edge length x distance) >= 2^23 px^2, which a box of diagonal d bounds
+// by d^2: no triangle with d < 2896 px can trip it. 2048 leaves a factor 2.
+constexpr double kFarCornerReach = 2048.0;
 
 // Throws Failure(2) for a mesh with a singular model-view matrix or beyond 32-bit indices.
 SceneGeometry build_geometry(const sb_scene &scene, int width, int height, const Viewport &vp, bool host_transform);

@@ -46,7 +46,8 @@ std::vector<Named> all_variants() {
     add("rgba32f", [](V &v) { v.target = V::Target::rgba32f; });
     add("clear-colour", [](V &v) { v.clear_colour = true; });
     add("no-guard-band", [](V &v) { v.guard_band = false; });
-    add("no-fb-margin", [](V &v) { v.fb_margin = false; });
+    add("fb-margin", [](V &v) { v.fb_margin = V::FbMargin::always; });
+    add("no-fb-margin", [](V &v) { v.fb_margin = V::FbMargin::never; });
     add("interleaved", [](V &v) { v.interleaved = true; });
     add("u16", [](V &v) { v.indices = V::Indices::u16; });
     add("soup", [](V &v) { v.indices = V::Indices::none; });
