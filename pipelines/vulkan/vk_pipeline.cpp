@@ -2,10 +2,9 @@
 // and the graphics pipeline of one interpolant.
 #include "vk_pipeline.hpp"
 
-#include <algorithm>
-
 #include "shared.h"
 #include "vk_check.hpp"
+#include "vk_resources.hpp"
 #include "vk_shaders.hpp"
 
 namespace sb::vk {
@@ -53,10 +52,9 @@ double viewport_span(double image, double max_dim, const float bounds[2]) {
 } // namespace
 
 int fb_origin(const VkPhysicalDeviceLimits &l, int width, int height) {
-    uint32_t max_w = std::min({l.maxImageDimension2D, l.maxFramebufferWidth, l.maxViewportDimensions[0]});
-    uint32_t max_h = std::min({l.maxImageDimension2D, l.maxFramebufferHeight, l.maxViewportDimensions[1]});
+    const VkExtent2D max = max_target_extent(l);
     // Both axes or neither: a margin in one only leaves the fault in the other.
-    bool room = uint64_t(width) + kFbOriginTile <= max_w && uint64_t(height) + kFbOriginTile <= max_h;
+    bool room = uint64_t(width) + kFbOriginTile <= max.width && uint64_t(height) + kFbOriginTile <= max.height;
     return room ? kFbOriginTile : 0;
 }
 

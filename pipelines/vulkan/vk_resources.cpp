@@ -110,10 +110,14 @@ void destroy_image(VkDevice d, Image &img) {
     img = {};
 }
 
+VkExtent2D max_target_extent(const VkPhysicalDeviceLimits &l) {
+    return {std::min({l.maxImageDimension2D, l.maxFramebufferWidth, l.maxViewportDimensions[0]}),
+            std::min({l.maxImageDimension2D, l.maxFramebufferHeight, l.maxViewportDimensions[1]})};
+}
+
 void check_target_size(const Context::State &c, int width, int height, Variant::Target kind) {
-    const VkPhysicalDeviceLimits &l = c.props.limits;
-    uint32_t max_w = std::min({l.maxImageDimension2D, l.maxFramebufferWidth, l.maxViewportDimensions[0]});
-    uint32_t max_h = std::min({l.maxImageDimension2D, l.maxFramebufferHeight, l.maxViewportDimensions[1]});
+    const VkExtent2D max = max_target_extent(c.props.limits);
+    const uint32_t max_w = max.width, max_h = max.height;
     std::string size = std::to_string(width) + "x" + std::to_string(height);
     if (width < 1 || height < 1) throw Failure(2, "vulkan: image size " + size + " must be at least 1x1");
     if (uint32_t(width) > max_w || uint32_t(height) > max_h)

@@ -56,6 +56,8 @@ struct Targets {
     bool depth_read() const { return kind == Variant::Target::r32f_depth; }
 };
 
+// The largest render target the device takes: image, framebuffer and viewport limits.
+VkExtent2D max_target_extent(const VkPhysicalDeviceLimits &l);
 // Throws Failure(2) for an image the device cannot render (SPEC §5: bad input).
 void check_target_size(const Context::State &c, int width, int height, Variant::Target kind);
 // The attachments are the image plus the margin (ox, oy) of fb_origin() (vk_pipeline.hpp);
