@@ -14,8 +14,12 @@
 # rotating model (36 degrees/s). Writes DIR/peer.csv: one row per cell and round with the
 # mean frame time (glmark2 reports only that), shadebench's median and minimum too, the
 # Mesa version and the 1-minute load average when the cell started; shadebench's raw
-# per-frame tables stay in DIR/peer-sweeps/. `report.py` adds a "peer" table to the report
-# of a run folder that holds a peer.csv. --smoke: one short cell (CI).
+# per-frame tables stay in DIR/peer-sweeps/. Both tools run under one heap policy: glibc's
+# trim threshold at 1 GiB (shadebench sets it itself, pipelines/vulkan/vk_context.cpp:
+# llvmpipe frees and re-mallocs each frame's binned scene, and glibc's default would give
+# those pages back to the kernel every frame; glmark2 gets it by GLIBC_TUNABLES).
+# `report.py` adds a "peer" table to the report of a run folder that holds a peer.csv.
+# --smoke: one short cell (CI).
 #
 # Exit 0 done, 1 a tool failed, 2 bad usage, 77 glmark2 or xvfb-run missing (scripts/setup.sh
 # installs them).
@@ -32,7 +36,7 @@ frames=20
 warmup=3
 interps="gouraud phong"
 
-usage() { sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,25p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 while (($#)); do
   case "$1" in
     --out) out="$2"; shift 2 ;;
@@ -67,7 +71,8 @@ glmark2_cell() { # round interp w h
   local r=$1 interp=$2 w=$3 h=$4 l log fps ms err=""
   l=$(load)
   log="$out/peer-sweeps/glmark2-r$r-$interp-${w}x$h.log"
-  if ! xvfb-run -a -s "-screen 0 $((w + 64))x$((h + 64))x24" glmark2 --off-screen -s "${w}x$h" \
+  if ! GLIBC_TUNABLES=glibc.malloc.trim_threshold=1073741824 \
+      xvfb-run -a -s "-screen 0 $((w + 64))x$((h + 64))x24" glmark2 --off-screen -s "${w}x$h" \
       -b "shading:shading=$interp:model=bunny:duration=$duration" >"$log" 2>&1; then
     err="glmark2 failed (see $(basename "$log"))"
   fi

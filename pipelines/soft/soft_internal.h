@@ -19,9 +19,17 @@ typedef struct sb_light_f {
     float ka, kd, ks, shininess;
     float l[3], h[3];
     int use_kd, use_ks; /* a term whose coefficient is 0 is not computed */
+    /* The specular power's plan (sb_pow_plan): an integer shininess n in [1, 1024] is
+     * raised by binary powering in double (vpowi), any other by exp2(s log2 x) (vpow01). */
+    unsigned pow_n; /* n, or 0 */
+    float pow_x0;   /* below it x^n rounds to 0 in float */
 } sb_light_f;
 
 void sb_light_setup(const sb_scene *scene, sb_light_f *out);
+/* *n = s when s is an integer in [1, SB_POW_INT_MAX], else 0; *x0 the largest float with
+ * x0 <= 2^(-150/n), so that x < x0 gives x^n < 2^-150, which rounds to 0 in float. */
+#define SB_POW_INT_MAX 1024u
+void sb_pow_plan(float s, unsigned *n, float *x0);
 
 static inline float sb_shade_terms(const sb_light_f *lt, float nl, float nh);
 

@@ -87,6 +87,11 @@ typedef struct sb_poly_span {
 } sb_poly_span;
 #define SB_POLY_SPAN_ANCHOR 64
 
+/* The forms of the specular power: exp2(s log2 x) fused (vpow01) or with rounded products
+ * (vpow01r, span_math.h), and the power the shading uses (spec_pow, span_write.h): vpowi
+ * for an integer s in [1, SB_POW_INT_MAX], vpow01 otherwise. */
+enum { SB_POW_FUSED = 0, SB_POW_ROUNDED = 1, SB_POW_SHADE = 2 };
+
 typedef struct sb_span_kernels {
     const char *name;
     void (*bare)(const sb_span_out *o);
@@ -100,9 +105,9 @@ typedef struct sb_span_kernels {
      * does not run is not read. */
     void (*taylor)(const sb_light_f *lt, const sb_span_out *o, const sb_poly_span *p);
     void (*quadratic)(const sb_span_out *o, const sb_poly_span *p);
-    /* out[i] = x[i]^s, 0 <= i < n, by the kernels' specular power (span_math.h: vpow01, or
-     * with `rounded` vpow01r, taylor's), for tests/soft/test_pow.cpp. */
-    void (*pow)(const float *x, float s, float *out, int n, int rounded);
+    /* out[i] = x[i]^s, 0 <= i < n, by one of the kernels' specular powers (SB_POW_*), for
+     * tests/soft/test_pow.cpp. */
+    void (*pow)(const float *x, float s, float *out, int n, int form);
 } sb_span_kernels;
 
 extern const sb_span_kernels sb_span_kernels_avx2;

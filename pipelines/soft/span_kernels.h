@@ -26,11 +26,17 @@
 #include "span_taylor.h"
 #include "span_quadratic.h"
 
-static void k_pow(const float *x, float s, float *out, int n, int rounded) {
+static void k_pow(const float *x, float s, float *out, int n, int form) {
+    unsigned pn;
+    float x0;
+    sb_pow_plan(s, &pn, &x0);
     for (int i = 0; i < n; i += 8) {
         vm t = vtail(n - i < 8 ? n - i : 8);
-        vf v = vmaskload(x + i, t);
-        vmaskstore(out + i, t, rounded ? vpow01r(v, vset1(s)) : vpow01(v, vset1(s)));
+        vf v = vmaskload(x + i, t), r;
+        if (form == SB_POW_ROUNDED) r = vpow01r(v, vset1(s));
+        else if (form == SB_POW_SHADE) r = spec_pow(v, vset1(s), vset1(x0), pn);
+        else r = vpow01(v, vset1(s));
+        vmaskstore(out + i, t, r);
     }
 }
 

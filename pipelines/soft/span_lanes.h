@@ -9,8 +9,11 @@
  * vmaskstore: only the masked lanes; vrsqrt: 1/sqrt to float accuracy; vround to the
  * nearest integer; vquadrant: the quadrant rule of vsincos; vtranspose8: r[i][j] <-
  * r[j][i]; vfrexp1(x, &e): the mantissa m in [1, 2) and exponent e of a normal x > 0;
- * vpow2i(n): 2^n for integer-valued n in [-126, 127]. SB_KERNELS and SB_KERNEL_NAME name
- * the build's kernel table. */
+ * vpow2i(n): 2^n for integer-valued n in [-126, 127]; vpowi(x, x0, n): x^n for an integer
+ * n >= 1 by binary powering in double (every factor and product a double, the result
+ * rounded to float once; lanes with x < x0 give 0, x0 being where x^n rounds to 0 in float,
+ * so that no product is a double denormal), the same bits in both builds. SB_KERNELS and
+ * SB_KERNEL_NAME name the build's kernel table. */
 #ifndef SB_SPAN_AVX2
 #error "define SB_SPAN_AVX2 to 0 or 1"
 #endif

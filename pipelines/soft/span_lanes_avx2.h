@@ -92,5 +92,46 @@ static inline vf vpow2i(vf n) {
     __m256i e = _mm256_add_epi32(_mm256_cvtps_epi32(n), _mm256_set1_epi32(127));
     return _mm256_castsi256_ps(_mm256_slli_epi32(e, 23));
 }
+/* x^n per lane for an integer n >= 1 (vpowi, span_lanes.h), in double, 4 lanes a register. */
+static inline vf vpowi(vf x, vf x0, unsigned n) {
+    x = _mm256_andnot_ps(_mm256_cmp_ps(x, x0, _CMP_LT_OQ), x);
+    __m256d b0 = _mm256_cvtps_pd(_mm256_castps256_ps128(x)), b1 = _mm256_cvtps_pd(_mm256_extractf128_ps(x, 1));
+    /* The squarings of n's trailing zeros unrolled (n <= 1024 has at most 10): a shininess
+     * such as 32 or 64 is then a straight run of products, without a loop's counting. */
+    unsigned tz = (unsigned)__builtin_ctz(n);
+    n >>= tz;
+#define SB_SQ_                  \
+    b0 = _mm256_mul_pd(b0, b0); \
+    b1 = _mm256_mul_pd(b1, b1)
+    switch (tz) {
+    default:
+        for (unsigned i = 10; i < tz; ++i) {
+            SB_SQ_;
+        }
+        /* fall through */
+    case 10: SB_SQ_; /* fall through */
+    case 9: SB_SQ_;  /* fall through */
+    case 8: SB_SQ_;  /* fall through */
+    case 7: SB_SQ_;  /* fall through */
+    case 6: SB_SQ_;  /* fall through */
+    case 5: SB_SQ_;  /* fall through */
+    case 4: SB_SQ_;  /* fall through */
+    case 3: SB_SQ_;  /* fall through */
+    case 2: SB_SQ_;  /* fall through */
+    case 1: SB_SQ_;  /* fall through */
+    case 0: break;
+    }
+#undef SB_SQ_
+    __m256d r0 = b0, r1 = b1;
+    while (n >>= 1) {
+        b0 = _mm256_mul_pd(b0, b0);
+        b1 = _mm256_mul_pd(b1, b1);
+        if (n & 1u) {
+            r0 = _mm256_mul_pd(r0, b0);
+            r1 = _mm256_mul_pd(r1, b1);
+        }
+    }
+    return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm256_cvtpd_ps(r0)), _mm256_cvtpd_ps(r1), 1);
+}
 #define SB_KERNELS sb_span_kernels_avx2
 #define SB_KERNEL_NAME "avx2"

@@ -71,6 +71,21 @@ static inline vf vpow2i(vf n) {
     }
     return r;
 }
+static inline vf vpowi(vf x, vf x0, unsigned n) {
+    vf r;
+    for (int l = 0; l < 8; ++l) {
+        unsigned k = n;
+        double b = x.v[l] < x0.v[l] ? 0.0 : (double)x.v[l];
+        for (; !(k & 1u); k >>= 1) b = b * b;
+        double p = b;
+        while (k >>= 1) {
+            b = b * b;
+            if (k & 1u) p = p * b;
+        }
+        r.v[l] = (float)p;
+    }
+    return r;
+}
 // clang-format on
 #define SB_KERNELS sb_span_kernels_scalar
 #define SB_KERNEL_NAME "scalar"

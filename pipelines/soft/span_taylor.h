@@ -4,9 +4,10 @@
  * stepped by forward differences (span_poly.h), then SPEC §2 on the two values:
  *   ka + max(0, kd pl) + ks min(1, max(0, ph))^shininess   (sb_taylor_shade, ../shading.h).
  * pl is not clamped above: the approximation's overshoot stays visible in the shade.
- * The power is vpow01r (span_math.h): phong's vectorized power with rounded products, so
- * that both kernel builds give the same bits (it was one libm powf call per lane, which
- * made taylor 1.13-1.65x phong's time on specular scenes, PERFORMANCE.md). */
+ * The power is vpowi for an integer shininess up to SB_POW_INT_MAX (double products, as
+ * phong's), else vpow01r (span_math.h): phong's vectorized power with rounded products;
+ * either way both kernel builds give the same bits (it was one libm powf call per lane,
+ * which made taylor 1.13-1.65x phong's time on specular scenes, PERFORMANCE.md). */
 
 static inline __attribute__((always_inline)) void taylor_loop(const sb_light_f *lt, const sb_span_out *o,
                                                               const sb_poly_span *ps, const int kd, const int ks,
@@ -15,7 +16,8 @@ static inline __attribute__((always_inline)) void taylor_loop(const sb_light_f *
     poly_lanes l0 = poly_lanes_of(&ps->ch[0]), l1 = poly_lanes_of(&ps->ch[1]);
     vf zero = vset1(0.0f), one = vset1(1.0f), eight = vset1(8.0f);
     vf ka = vset1(lt->ka), ksv = vset1(lt->ks);
-    vf shv = vset1(lt->shininess);
+    vf shv = vset1(lt->shininess), x0 = vset1(lt->pow_x0);
+    const unsigned pn = lt->pow_n;
     vf z0 = vset1(o->z0), dz = vset1(o->dz), k = viota();
     vf d0 = zero, e0 = zero, d1 = zero, e1 = zero;
     for (int c = 0; c < n;) {
@@ -26,7 +28,10 @@ static inline __attribute__((always_inline)) void taylor_loop(const sb_light_f *
         for (; c < end; c += 8, k = vadd(k, eight)) {
             vf sh = ka;
             if (kd) sh = vadd(sh, vmax(d0, zero));
-            if (ks) sh = vadd(sh, vmulr(ksv, vpow01r(vmin(vmax(d1, zero), one), shv)));
+            if (ks) {
+                vf x = vmin(vmax(d1, zero), one);
+                sh = vadd(sh, vmulr(ksv, pn ? vpowi(x, x0, pn) : vpow01r(x, shv)));
+            }
             vf z = vadd(vmulr(k, dz), z0);
             poly_put(o, ps, c, n, slow, k, z, sh);
             if (kd) poly_step(&l0, &d0, &e0);

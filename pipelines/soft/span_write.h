@@ -46,19 +46,27 @@ static void put_slow(const sb_span_out *o, int p, int n, vf z, vf sh, const vf *
 /* SPEC §2 per lane; the terms whose coefficient is 0 are compiled out (kd, ks are
  * constants after inlining). The coefficients are broadcast once per span into locals:
  * read through the light pointer they would be reloaded after every store (a float
- * store may alias them). The specular power is vpow01 (span_math.h), in the lanes. */
+ * store may alias them). The specular power is spec_pow, in the lanes. */
 typedef struct shade_c {
-    vf ka, kd, ks, zero, shininess;
+    vf ka, kd, ks, zero, shininess, pow_x0;
+    unsigned pow_n;
 } shade_c;
 
 static inline shade_c shade_setup(const sb_light_f *lt) {
-    shade_c c = {vset1(lt->ka), vset1(lt->kd), vset1(lt->ks), vset1(0.0f), vset1(lt->shininess)};
+    shade_c c = {vset1(lt->ka),        vset1(lt->kd),     vset1(lt->ks), vset1(0.0f),
+                 vset1(lt->shininess), vset1(lt->pow_x0), lt->pow_n};
     return c;
+}
+
+/* x^s for the light's shininess, by its plan (sb_light_f): vpowi for an integer
+ * shininess up to SB_POW_INT_MAX, vpow01 for any other. */
+static inline __attribute__((always_inline)) vf spec_pow(vf x, vf s, vf x0, unsigned n) {
+    return n ? vpowi(x, x0, n) : vpow01(x, s);
 }
 
 static inline __attribute__((always_inline)) vf shade_v(const shade_c *sc, vf nl, vf nh, const int kd, const int ks) {
     vf v = sc->ka;
     if (kd) v = vfma(sc->kd, vmax(nl, sc->zero), v);
-    if (ks) v = vfma(sc->ks, vpow01(vmax(nh, sc->zero), sc->shininess), v);
+    if (ks) v = vfma(sc->ks, spec_pow(vmax(nh, sc->zero), sc->shininess, sc->pow_x0, sc->pow_n), v);
     return v;
 }

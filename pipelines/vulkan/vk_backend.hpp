@@ -129,6 +129,8 @@ struct Variant {
                                        // (measures its per-frame cost; not SPEC-fair timing)
     bool primid_route = false;         // taylor without its GS: the fragment work of the gl_PrimitiveID
                                        // route (spirv/taylor_pid.frag; wrong images: cost only, issue 13)
+    bool heap_trim = false;            // true: glibc's default trim threshold during this renderer's
+                                       // frames, as before issue 15 (keep_heap_top() in vk_context.cpp)
 };
 
 class Renderer {

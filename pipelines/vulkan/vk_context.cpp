@@ -6,12 +6,41 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "vk_check.hpp"
 
 namespace sb::vk {
 
 Failure::Failure(int code, const std::string &msg) : std::runtime_error(msg), exit_code(code) {}
+
+// llvmpipe, lavapipe's rasterizer, mallocs each frame's binned scene (about 6 MB for the
+// 70k-triangle bunny, in blocks below glibc's 128 KiB mmap threshold) and frees it when
+// the frame is rasterized. At glibc's default trim threshold (128 KiB) free() then gives
+// the heap's top back to the kernel, and the next frame faults every page in again: 1,484
+// page faults and 2.5-3 ms of a 6.5-ms bunny frame at 256² (issue 15). glmark2, on the
+// same Mesa, escapes by glibc's dynamic threshold, which a process raises only by freeing
+// a large mmapped block first. A benchmark should time the driver, not the kernel's page
+// faults, so the heap keeps its top: 1 GiB of slack at most, on machines of gigabytes.
+// Variant::heap_trim puts the default back for one renderer's frames, to measure it.
+constexpr int kKeptTop = 1 << 30;
+constexpr int kGlibcDefaultTrim = 128 * 1024;
+
+void set_heap_trim(bool trim) {
+#ifdef __GLIBC__
+    mallopt(M_TRIM_THRESHOLD, trim ? kGlibcDefaultTrim : kKeptTop);
+#else
+    (void)trim;
+#endif
+}
+
+void keep_heap_top() {
+    static std::once_flag once;
+    std::call_once(once, [] { set_heap_trim(false); });
+}
 
 const char *result_name(VkResult r) {
     switch (r) {
@@ -120,6 +149,7 @@ struct Instance {
 // Vulkan 1.1 is the floor: negative viewport heights (the upright image, SPEC §1) are
 // core there. Vulkan 1.2 is asked for so that VkPhysicalDeviceDriverProperties is core.
 Instance make_instance(bool validation, Context::State *user) {
+    keep_heap_top();
     if (validation && !layer_available(kValidationLayer))
         throw Failure(1, "vulkan: validation requested but VK_LAYER_KHRONOS_validation is not "
                          "installed (Debian: vulkan-validationlayers)");

@@ -35,6 +35,11 @@ struct Context::State {
     std::atomic<int> validation_count{0};
 };
 
+// The process heap's trim policy (vk_context.cpp): keep_heap_top() once, before the first
+// instance; set_heap_trim(true) puts glibc's default back (Variant::heap_trim).
+void keep_heap_top();
+void set_heap_trim(bool trim);
+
 // A memory type with all of `want`, or -1.
 int find_memory_type(const Context::State &c, uint32_t type_bits, VkMemoryPropertyFlags want);
 

@@ -293,6 +293,7 @@ Renderer::~Renderer() = default;
 
 FrameTiming Renderer::draw() {
     State &s = *s_;
+    if (s.variant.heap_trim) set_heap_trim(true);
     auto t0 = std::chrono::steady_clock::now();
     // The frame's transform is timed with it: the soft path transforms every frame too
     // (issue 17: the same per-frame work on both backends).
@@ -300,6 +301,7 @@ FrameTiming Renderer::draw() {
     auto tx = std::chrono::steady_clock::now();
     s.submit_and_wait(s.cmd_frame, "frame");
     auto t1 = std::chrono::steady_clock::now();
+    if (s.variant.heap_trim) set_heap_trim(false);
     s.drawn = true;
     FrameTiming out{std::chrono::duration<double, std::milli>(t1 - t0).count(),
                     std::numeric_limits<double>::quiet_NaN(),

@@ -202,8 +202,12 @@ void run_ratios(const Options &opt, std::vector<Cell> &cells) {
 
 // --only spec (issue 15): the specular term's cost. Rounds as in run_ratios over the same
 // sphere with ks = 0 and with ks = 0.5, shininess 32 (--spec's material), each of gouraud,
-// phong and ea on a 1-thread and a 2-thread context; per interpolant and thread count the
-// median of the per-round ratios (with specular) / (without).
+// phong and ea on a 1-thread and a 2-thread context, the two scenes in turn, without first
+// in even rounds and with first in odd ones; per interpolant and thread count the median of
+// the per-round ratios (with specular) / (without). gouraud is the control: its specular
+// term is per vertex, so its ratio shows the bench's own error. (With a fixed order, or an
+// untimed frame of the same cell before each timed one, the control read 0.93-0.95 and
+// 0.76-0.80: the frame's cost depends on the frame before it.)
 void run_spec(const Options &opt) {
     const int big = opt.size;
     sb::Scene sc[2] = {make_scene(3, false, big, big), make_scene(3, true, big, big)};
@@ -215,7 +219,8 @@ void run_spec(const Options &opt) {
     for (int f = 0; f < opt.warmup + opt.frames; ++f)
         for (int i = 0; i < 3; ++i)
             for (int t = 0; t < 2; ++t)
-                for (int k = 0; k < 2; ++k) {
+                for (int kk = 0; kk < 2; ++kk) {
+                    const int k = f % 2 ? 1 - kk : kk;
                     double t0 = now_ms();
                     sb_soft_render(ctx[t], &sc[k].desc, ips[i], big, big, 0u);
                     double t1 = now_ms();

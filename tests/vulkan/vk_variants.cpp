@@ -46,6 +46,7 @@ std::vector<Named> all_variants() {
     add("rgba32f", [](V &v) { v.target = V::Target::rgba32f; });
     add("clear-colour", [](V &v) { v.clear_colour = true; });
     add("no-guard-band", [](V &v) { v.guard_band = false; });
+    add("heap-trim", [](V &v) { v.heap_trim = true; });
     add("fb-margin", [](V &v) { v.fb_margin = V::FbMargin::always; });
     add("no-fb-margin", [](V &v) { v.fb_margin = V::FbMargin::never; });
     add("interleaved", [](V &v) { v.interleaved = true; });
@@ -59,6 +60,7 @@ std::vector<Named> all_variants() {
         v.host_transform = false;
         v.target = V::Target::rgba32f;
         v.force_exact_fallback = true;
+        v.heap_trim = true;
     });
     add(
         "lp-threads-1", [](V &) {}, 1);
