@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <mutex>
 #ifdef __GLIBC__
 #include <malloc.h>
 #endif
@@ -37,10 +36,7 @@ void set_heap_trim(bool trim) {
 #endif
 }
 
-void keep_heap_top() {
-    static std::once_flag once;
-    std::call_once(once, [] { set_heap_trim(false); });
-}
+void keep_heap_top() { set_heap_trim(false); }
 
 const char *result_name(VkResult r) {
     switch (r) {

@@ -35,8 +35,8 @@ struct Context::State {
     std::atomic<int> validation_count{0};
 };
 
-// The process heap's trim policy (vk_context.cpp): keep_heap_top() once, before the first
-// instance; set_heap_trim(true) puts glibc's default back (Variant::heap_trim).
+// The process heap's trim policy (vk_context.cpp): keep_heap_top() before every instance
+// is made; set_heap_trim(true) puts glibc's default threshold back (Variant::heap_trim).
 void keep_heap_top();
 void set_heap_trim(bool trim);
 

@@ -3,6 +3,10 @@
 
 #include <cstdlib>
 #include <string>
+#include <vector>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "vk_context.hpp"
 #include "vk_fixture.hpp"
@@ -18,6 +22,27 @@ TEST_F(Vk, ContextIsLavapipe) {
     EXPECT_EQ(sb::vk::validation_enabled(sbt::shared_context()),
               std::getenv("SB_VK_VALIDATION") != nullptr && std::string(std::getenv("SB_VK_VALIDATION")) == "1");
 }
+
+#ifdef __GLIBC__
+// How much of the heap's top free() left in place after 8 MB of 64 KiB blocks (llvmpipe's
+// per-frame scene memory is blocks of that kind) were allocated and freed.
+static size_t kept_after_scene_sized_free() {
+    std::vector<void *> blocks;
+    for (int i = 0; i < 128; ++i) blocks.push_back(std::malloc(64 * 1024));
+    for (auto it = blocks.rbegin(); it != blocks.rend(); ++it) std::free(*it);
+    return mallinfo2().keepcost;
+}
+
+// Issue 15: a context makes the heap keep its top, so that lavapipe's per-frame scene memory
+// is not given back to the kernel and faulted in again every frame. With glibc's default
+// threshold (set_heap_trim(true)) the same frees do give it back: the check can see it.
+TEST_F(Vk, ContextKeepsTheHeapTop) {
+    sb::vk::set_heap_trim(true);
+    EXPECT_LT(kept_after_scene_sized_free(), size_t(1) << 20);
+    auto ctx = sb::vk::create_context({});
+    EXPECT_GE(kept_after_scene_sized_free(), size_t(6) << 20);
+}
+#endif
 
 TEST_F(Vk, ListDevicesIncludesLavapipe) {
     bool found = false;
