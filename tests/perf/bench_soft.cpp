@@ -239,44 +239,58 @@ void run_spec(const Options &opt) {
 }
 
 // --only membw (issue 15): the bare frame against the memory-bound limit. Rounds of: one
-// bare frame (SB_SOFT_BARE) of the fill-bound sphere and one write of W*H floats (16 MB at
-// 2048²) by memset split over the same number of threads, on 1 and 2 threads. The limit is
-// that write's time; printed: both medians, the write bandwidth, and the per-round median
-// of limit / bare (the fraction of the memory-bound rate the bare frame reaches).
+// bare frame (SB_SOFT_BARE) of the fill-bound sphere, one write of W*H floats (16 MB at
+// 2048²) and one write of kDramBytes (256 MB, 8x this machine's 32 MB L3), each by memset
+// split over the same number of threads, on 1 and 2 threads. The 16-MB write fits in the
+// last-level cache after the first round, so its time is the cache's; the limit is the
+// frame's W*H floats at the 256-MB write's bandwidth (memory's). Printed: the medians, both
+// bandwidths, and the per-round medians of limit / bare for both (the fraction of the
+// memory-bound rate the bare frame reaches, and of the cache-bound one).
+constexpr size_t kDramBytes = size_t(256) << 20;
+
+double timed_memset(unsigned char *p, size_t bytes, int threads, int v) {
+    double t0 = now_ms();
+    if (threads == 1) std::memset(p, v, bytes);
+    else {
+        std::thread other([&] { std::memset(p + bytes / 2, v, bytes - bytes / 2); });
+        std::memset(p, v, bytes / 2);
+        other.join();
+    }
+    return now_ms() - t0;
+}
+
 void run_membw(const Options &opt) {
     const int big = opt.size;
     const size_t bytes = size_t(big) * big * sizeof(float);
     sb::Scene sc = make_scene(3, false, big, big);
-    std::vector<float> buf(size_t(big) * big, 1.0f);
+    std::vector<unsigned char> buf(bytes, 1), dram(kDramBytes, 1);
     sb_soft *ctx[2] = {sb_soft_create(), sb_soft_create()};
     sb_soft_set_threads(ctx[0], 1);
     sb_soft_set_threads(ctx[1], 2);
-    std::vector<double> bare[2], write[2];
+    std::vector<double> bare[2], write[2], wdram[2];
     for (int f = 0; f < opt.warmup + opt.frames; ++f)
         for (int t = 0; t < 2; ++t) {
             double t0 = now_ms();
             sb_soft_render(ctx[t], &sc.desc, SB_INTERP_GOURAUD, big, big, unsigned(SB_SOFT_BARE));
             double t1 = now_ms();
-            unsigned char *p = reinterpret_cast<unsigned char *>(buf.data());
             int v = f & 1; // a value the compiler cannot drop
-            if (t == 0) std::memset(p, v, bytes);
-            else {
-                std::thread other([&] { std::memset(p + bytes / 2, v, bytes - bytes / 2); });
-                std::memset(p, v, bytes / 2);
-                other.join();
-            }
-            double t2 = now_ms();
-            if (f >= opt.warmup) bare[t].push_back(t1 - t0), write[t].push_back(t2 - t1);
+            double w = timed_memset(buf.data(), bytes, t + 1, v);
+            double wd = timed_memset(dram.data(), kDramBytes, t + 1, v);
+            if (f >= opt.warmup) bare[t].push_back(t1 - t0), write[t].push_back(w), wdram[t].push_back(wd);
         }
     for (int t = 0; t < 2; ++t) {
-        std::vector<double> r;
-        for (size_t f = 0; f < bare[t].size(); ++f) r.push_back(write[t][f] / bare[t][f]);
-        double w = median_of(write[t]);
-        std::printf("# membw %d thr %4d²: bare ms median %.3f; write of %.1f MB ms median %.3f (%.2f GB/s); "
-                    "per-round median limit/bare %.3f\n",
-                    t + 1, big, median_of(bare[t]), bytes / 1e6, w, bytes / (w * 1e6), median_of(r));
+        std::vector<double> r, rc;
+        for (size_t f = 0; f < bare[t].size(); ++f) {
+            r.push_back(wdram[t][f] * double(bytes) / double(kDramBytes) / bare[t][f]);
+            rc.push_back(write[t][f] / bare[t][f]);
+        }
+        double w = median_of(write[t]), wd = median_of(wdram[t]);
+        std::printf("# membw %d thr %4d²: bare ms median %.3f; write of %.0f MB %.3f ms (%.2f GB/s), of %.1f MB "
+                    "%.3f ms (%.2f GB/s, cache); per-round median limit/bare %.3f (memory), %.3f (cache)\n",
+                    t + 1, big, median_of(bare[t]), kDramBytes / 1e6, wd, kDramBytes / (wd * 1e6), bytes / 1e6, w,
+                    bytes / (w * 1e6), median_of(r), median_of(rc));
     }
-    volatile float sink = buf[size_t(opt.frames) % buf.size()];
+    volatile unsigned char sink = buf[size_t(opt.frames) % buf.size()] + dram[size_t(opt.frames) % dram.size()];
     (void)sink;
     sb_soft_destroy(ctx[0]);
     sb_soft_destroy(ctx[1]);
