@@ -5,11 +5,12 @@
 #
 # pipelines/vulkan: its own vk_*.hpp, ../scene.h, the soft path's matrix builders
 # (stages.h, nothing else of soft/), spirv/shared.h and the generated sb_spv_*.h; in angle
-# brackets only <vulkan/vulkan.h> and the C++ standard library (names without '.' or '/').
+# brackets only <vulkan/vulkan.h>, glibc's <malloc.h> (mallopt, vk_context.cpp's heap
+# policy) and the C++ standard library (names without '.' or '/').
 # spirv/: its own shared.h, common.glsl, fallback.glsl and poly.glsl; shared.h's C++ side
 # <cstdint>.
 set(sb_vulkan_quoted "^(vk_[a-z_]+\\.hpp|\\.\\./scene\\.h|stages\\.h|shared\\.h|sb_spv_[a-z_]+\\.h)$")
-set(sb_vulkan_angle "^(vulkan/vulkan\\.h|[a-z_]+)$")
+set(sb_vulkan_angle "^(vulkan/vulkan\\.h|malloc\\.h|[a-z_]+)$")
 set(sb_spirv_quoted "^(shared\\.h|common\\.glsl|fallback\\.glsl|poly\\.glsl)$")
 set(sb_spirv_angle "^cstdint$")
 
