@@ -101,6 +101,9 @@ private:
     void start_workers(int round);
     void workers_for(int round);
     SideRun run_side(size_t i, int side, int round, bool errors);
+    void warm_side(size_t i, int side);
+    nlohmann::json run_request(const PlannedCell &pc, int warmup, int frames, bool errors, bool warm = false) const;
+    std::map<std::pair<size_t, int>, double> fastest_; // (cell, side): its fastest timed frame so far, ms
     void run_pair(size_t i, int round);
     void error_pass();
     void seed(const std::vector<CsvRow> &pairs, const CsvRow &header);
@@ -162,21 +165,61 @@ void Compare::workers_for(int round) {
     block_ = block;
 }
 
+// A side's first frames after the other side's run are not yet steady: caches, TLB and
+// the core's clock were the other process's. A soft frame of 0.15 ms steady took 0.38,
+// 0.22, 0.18, 0.17, 0.16 ms in turn, and with one warm-up frame the side that ran just
+// after the other build's longest cell read up to 2x slow, so a code-identical gouraud
+// cell failed the gate in 13 of 16 runs at 512x512 (tests/scripts/test_compare.py,
+// 2026-12-24; 0 of 8 with 30 warm-up frames). So in a time comparison each side first runs
+// untimed frames worth at least kWarmMs (at most kWarmFramesMax), then the config's
+// warm-up and timed frames; frames of kWarmMs or more get none. Under --measure
+// instructions the counts are exact and nothing is warmed.
+constexpr double kWarmMs = 5.0;
+constexpr int kWarmFramesMax = 500;
+
+// A worker's request for cell pc's frames. "warm" marks the untimed ones of warm_side (a
+// worker ignores it; logs and tests tell the requests apart by it).
+nlohmann::json Compare::run_request(const PlannedCell &pc, int warmup, int frames, bool errors, bool warm) const {
+    return {{"op", "run"},
+            {"warm", warm},
+            {"backend", pc.cell.backend},
+            {"device", cfg_.device},
+            {"interp", pc.cell.interp},
+            {"scene_file", pc.scene_file},
+            {"scene_index", pc.scene_index},
+            {"level", pc.level ? nlohmann::json(*pc.level) : nlohmann::json()},
+            {"width", pc.cell.width},
+            {"height", pc.cell.height},
+            {"threads", pc.cell.threads},
+            {"warmup", warmup},
+            {"frames", frames},
+            {"errors", errors}};
+}
+
+// Untimed frames of cell i on `side`, before its timed ones. Their number comes from the
+// side's fastest frame of this cell in an earlier round, or in round 0 from one frame
+// timed here. A failure is left to the timed request, which reports it.
+void Compare::warm_side(size_t i, int side) {
+    const PlannedCell &pc = cells_[i];
+    WorkerProcess &w = *workers_.at({side, pc.cell.threads});
+    auto known = fastest_.find({i, side});
+    double t = known != fastest_.end() ? known->second : 0.0;
+    if (!(t > 0.0)) {
+        nlohmann::json rep = w.request(run_request(pc, 0, 1, false, true), "warming up " + pc.cell.label());
+        const nlohmann::json ms = rep.is_object() && rep.value("ok", false) ? rep.value("ms", nlohmann::json())
+                                                                           : nlohmann::json();
+        if (!ms.is_array() || ms.empty() || !ms[0].is_number()) return;
+        t = ms[0].get<double>();
+    }
+    if (!(t > 0.0) || t >= kWarmMs) return;
+    int n = int(std::min(double(kWarmFramesMax), std::ceil(kWarmMs / t)));
+    w.request(run_request(pc, 0, n, false, true), "warming up " + pc.cell.label());
+}
+
 SideRun Compare::run_side(size_t i, int side, int round, bool errors) {
     const PlannedCell &pc = cells_[i];
-    nlohmann::json req = {{"op", "run"},
-                          {"backend", pc.cell.backend},
-                          {"device", cfg_.device},
-                          {"interp", pc.cell.interp},
-                          {"scene_file", pc.scene_file},
-                          {"scene_index", pc.scene_index},
-                          {"level", pc.level ? nlohmann::json(*pc.level) : nlohmann::json()},
-                          {"width", pc.cell.width},
-                          {"height", pc.cell.height},
-                          {"threads", pc.cell.threads},
-                          {"warmup", cfg_.warmup},
-                          {"frames", cfg_.frames},
-                          {"errors", errors}};
+    if (!errors && !instructions_) warm_side(i, side);
+    nlohmann::json req = run_request(pc, cfg_.warmup, cfg_.frames, errors);
     WorkerProcess &w = *workers_.at({side, pc.cell.threads});
     nlohmann::json rep = w.request(req, (errors ? "computing the errors of " : "running ") + pc.cell.label());
     SideRun r;
@@ -232,6 +275,7 @@ SideRun Compare::run_side(size_t i, int side, int round, bool errors) {
     } else if (!timed.empty()) {
         // Another process can only slow a frame down: the fastest is the steadiest.
         r.stat = *std::min_element(timed.begin(), timed.end());
+        fastest_[{i, side}] = *r.stat;
     }
     if (errors && rep.contains("error_columns") && rep.contains("error_rows")) {
         // By column name, so a worker of another version may add or lack columns.

@@ -70,9 +70,16 @@ def test_workers_are_restarted_every_block_of_rounds(tmp_path, flag, starts):
     r = compare(out, cfg, wrap, None, "--rounds", "4", *flag)
     assert r.returncode == 0, r.stderr
     logs = sorted(tmp_path.glob("requests.*"), key=lambda p: p.stat().st_mtime)
-    timed = [sum('"errors":false' in l for l in p.read_text().splitlines()) for p in logs]
+    lines = [p.read_text().splitlines() for p in logs]
+    timed = [sum('"errors":false' in l and '"warm":true' not in l for l in ls) for ls in lines]
     every = 4 // starts
     assert timed == [2 * every] * starts, timed
+    # Each side warms its short cells up before timing them (compare_run.cpp, kWarmMs):
+    # every timed request of these sub-millisecond cells has a warm-up request before it.
+    for ls in lines:
+        for k, l in enumerate(ls):
+            if '"errors":false' in l and '"warm":true' not in l:
+                assert k > 0 and '"warm":true' in ls[k - 1], ls[max(0, k - 2):k + 1]
     assert sum('"errors":true' in l for l in logs[-1].read_text().splitlines()) == 2
     meta = json.loads((out / "meta.json").read_text())
     assert meta["compare"]["restart_every"] == (every if starts > 1 else 0)
