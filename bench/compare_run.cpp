@@ -206,8 +206,8 @@ void Compare::warm_side(size_t i, int side) {
     double t = known != fastest_.end() ? known->second : 0.0;
     if (!(t > 0.0)) {
         nlohmann::json rep = w.request(run_request(pc, 0, 1, false, true), "warming up " + pc.cell.label());
-        const nlohmann::json ms = rep.is_object() && rep.value("ok", false) ? rep.value("ms", nlohmann::json())
-                                                                           : nlohmann::json();
+        const nlohmann::json ms =
+            rep.is_object() && rep.value("ok", false) ? rep.value("ms", nlohmann::json()) : nlohmann::json();
         if (!ms.is_array() || ms.empty() || !ms[0].is_number()) return;
         t = ms[0].get<double>();
     }
