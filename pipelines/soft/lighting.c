@@ -21,9 +21,10 @@ void sb_light_setup(const sb_scene *scene, sb_light_f *out) {
 }
 
 /* Binary powering takes bitlength(n) - 1 squarings and popcount(n) - 1 products, two
- * double multiplications each per 8 lanes: at most 38 for n <= 1024, against about 45
- * operations for exp2(s log2 x). Its error is the final rounding to float (the double
- * products add a relative n 2^-53 at most), so it is within 1 ulp of powf. */
+ * double multiplications each per 8 lanes: at most 36 for n <= 1024 (n = 1023), and 8
+ * conversions and selects, against about 45 operations for exp2(s log2 x). Its error is
+ * the final rounding to float (the double products add a relative n 2^-53 at most), so it
+ * is within 1 ulp of powf. */
 void sb_pow_plan(float s, unsigned *n, float *x0) {
     *n = 0;
     *x0 = 0.0f;
