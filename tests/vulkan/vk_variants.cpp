@@ -60,7 +60,6 @@ std::vector<Named> all_variants() {
         v.host_transform = false;
         v.target = V::Target::rgba32f;
         v.force_exact_fallback = true;
-        v.heap_trim = true;
     });
     add(
         "lp-threads-1", [](V &) {}, 1);
@@ -134,7 +133,13 @@ int main(int argc, char **argv) {
     std::string lp_at_start = lp_env ? lp_env : "unset";
     std::vector<std::string> names = split(wanted);
     std::vector<Named> variants;
-    if (names.empty()) variants = all_variants();
+    // heap-trim changes the process's heap, not one renderer's: its frames would make the
+    // next variant's fault its memory in again (pipelines/vulkan/README.md, "Peer
+    // parity"), so it runs only alone, and the default list leaves it out.
+    auto trims = [](const Named &n) { return n.v.heap_trim; };
+    if (names.empty())
+        for (const Named &n : all_variants())
+            if (!trims(n)) variants.push_back(n);
     for (const std::string &name : names) {
         bool found = false;
         for (const Named &n : all_variants())
@@ -143,6 +148,11 @@ int main(int argc, char **argv) {
             std::fprintf(stderr, "vk_variants: unknown variant %s\n", name.c_str());
             return 2;
         }
+    }
+    if (variants.size() > 1 && std::any_of(variants.begin(), variants.end(), trims)) {
+        std::fprintf(stderr, "vk_variants: heap-trim changes the whole process's heap and runs only alone "
+                             "(--variants heap-trim, in a process of its own)\n");
+        return 2;
     }
     FILE *csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
     if (csv) std::fprintf(csv, "size,pipeline,variant,frame,warmup,host_ms,gpu_ms,transform_ms\n");
