@@ -103,7 +103,7 @@ private:
     SideRun run_side(size_t i, int side, int round, bool errors);
     void warm_side(size_t i, int side);
     nlohmann::json run_request(const PlannedCell &pc, int warmup, int frames, bool errors, bool warm = false) const;
-    std::map<std::pair<size_t, int>, double> fastest_; // (cell, side): its fastest timed frame so far, ms
+    std::map<std::pair<size_t, int>, double> fastest_; // (cell, side): its last round's fastest timed frame, ms
     void run_pair(size_t i, int round);
     void error_pass();
     void seed(const std::vector<CsvRow> &pairs, const CsvRow &header);
@@ -197,8 +197,8 @@ nlohmann::json Compare::run_request(const PlannedCell &pc, int warmup, int frame
 }
 
 // Untimed frames of cell i on `side`, before its timed ones. Their number comes from the
-// side's fastest frame of this cell in an earlier round, or in round 0 from one frame
-// timed here. A failure is left to the timed request, which reports it.
+// side's fastest frame of this cell in its last round, or in round 0 from one frame timed
+// here. A failure is left to the timed request, which reports it.
 void Compare::warm_side(size_t i, int side) {
     const PlannedCell &pc = cells_[i];
     WorkerProcess &w = *workers_.at({side, pc.cell.threads});

@@ -34,7 +34,7 @@ static void k_pow(const float *x, float s, float *out, int n, int form) {
         vm t = vtail(n - i < 8 ? n - i : 8);
         vf v = vmaskload(x + i, t), r;
         if (form == SB_POW_ROUNDED) r = vpow01r(v, vset1(s));
-        else if (form == SB_POW_SHADE) r = spec_pow(v, vset1(s), vset1(x0), pn);
+        else if (form == SB_POW_SHADE) r = spec_pow(v, vset1(s), vset1(x0), pn, 1);
         else r = vpow01(v, vset1(s));
         vmaskstore(out + i, t, r);
     }

@@ -4,9 +4,9 @@
  * stepped by forward differences (span_poly.h), then SPEC §2 on the two values:
  *   ka + max(0, kd pl) + ks min(1, max(0, ph))^shininess   (sb_taylor_shade, ../shading.h).
  * pl is not clamped above: the approximation's overshoot stays visible in the shade.
- * The power is vpowi for an integer shininess up to SB_POW_INT_MAX (double products, as
- * phong's), else vpow01r (span_math.h): phong's vectorized power with rounded products;
- * either way both kernel builds give the same bits (it was one libm powf call per lane,
+ * The power is spec_pow's rounded form (span_write.h): vpowi for an integer shininess up
+ * to SB_POW_INT_MAX (double products, as phong's), else vpow01r (span_math.h), phong's
+ * vectorized power with rounded products; either way both kernel builds give the same bits (it was one libm powf call per lane,
  * which made taylor 1.13-1.65x phong's time on specular scenes, PERFORMANCE.md). */
 
 static inline __attribute__((always_inline)) void taylor_loop(const sb_light_f *lt, const sb_span_out *o,
@@ -28,10 +28,7 @@ static inline __attribute__((always_inline)) void taylor_loop(const sb_light_f *
         for (; c < end; c += 8, k = vadd(k, eight)) {
             vf sh = ka;
             if (kd) sh = vadd(sh, vmax(d0, zero));
-            if (ks) {
-                vf x = vmin(vmax(d1, zero), one);
-                sh = vadd(sh, vmulr(ksv, pn ? vpowi(x, x0, pn) : vpow01r(x, shv)));
-            }
+            if (ks) sh = vadd(sh, vmulr(ksv, spec_pow(vmin(vmax(d1, zero), one), shv, x0, pn, 0)));
             vf z = vadd(vmulr(k, dz), z0);
             poly_put(o, ps, c, n, slow, k, z, sh);
             if (kd) poly_step(&l0, &d0, &e0);

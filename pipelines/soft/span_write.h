@@ -59,14 +59,15 @@ static inline shade_c shade_setup(const sb_light_f *lt) {
 }
 
 /* x^s for the light's shininess, by its plan (sb_light_f): vpowi for an integer
- * shininess up to SB_POW_INT_MAX, vpow01 for any other. */
-static inline __attribute__((always_inline)) vf spec_pow(vf x, vf s, vf x0, unsigned n) {
-    return n ? vpowi(x, x0, n) : vpow01(x, s);
+ * shininess up to SB_POW_INT_MAX, else exp2(s log2 x), fused (vpow01) or, for kernels
+ * whose images must be the same bits in both builds (taylor), rounded (vpow01r). */
+static inline __attribute__((always_inline)) vf spec_pow(vf x, vf s, vf x0, unsigned n, const int fused) {
+    return n ? vpowi(x, x0, n) : fused ? vpow01(x, s) : vpow01r(x, s);
 }
 
 static inline __attribute__((always_inline)) vf shade_v(const shade_c *sc, vf nl, vf nh, const int kd, const int ks) {
     vf v = sc->ka;
     if (kd) v = vfma(sc->kd, vmax(nl, sc->zero), v);
-    if (ks) v = vfma(sc->ks, spec_pow(vmax(nh, sc->zero), sc->shininess, sc->pow_x0, sc->pow_n), v);
+    if (ks) v = vfma(sc->ks, spec_pow(vmax(nh, sc->zero), sc->shininess, sc->pow_x0, sc->pow_n, 1), v);
     return v;
 }
