@@ -4,7 +4,7 @@
 # Mesa, and the C path) on the same bunny, alternately, in one run.
 #
 #   scripts/peer_glmark2.sh [--out DIR] [--sizes 256,1024,2048] [--rounds 3]
-#                           [--duration 10] [--frames 20] [--warmup 3] [--smoke]
+#                           [--duration 10] [--frames match|N] [--warmup 3] [--smoke]
 #
 # Per round, per size, per interpolant (gouraud, phong): one glmark2 cell
 # (`-b shading:shading=INTERP:model=bunny:duration=D`, its mean frame time, glFinish per
@@ -14,7 +14,12 @@
 # rotating model (36 degrees/s). Writes DIR/peer.csv: one row per cell and round with the
 # mean frame time (glmark2 reports only that), shadebench's median and minimum too, the
 # Mesa version and the 1-minute load average when the cell started; shadebench's raw
-# per-frame tables stay in DIR/peer-sweeps/. Both tools run under one heap policy: glibc's
+# per-frame tables stay in DIR/peer-sweeps/. --frames match (the default): each shadebench
+# cell times as many frames as glmark2 drew in the cell just before it, so both means
+# amortize one-time costs over the same number of frames (lavapipe's first frames fault in
+# fresh memory: one frame of about 20 ms among the first ten, which in a 60-frame mean is
+# 0.3 ms; glmark2's mean spreads its own over thousands of frames). --warmup frames are
+# untimed before them. Both tools run under one heap policy: glibc's
 # trim threshold at 1 GiB (shadebench sets it itself, pipelines/vulkan/vk_context.cpp:
 # llvmpipe frees and re-mallocs each frame's binned scene, and glibc's default would give
 # those pages back to the kernel every frame; glmark2 gets it by GLIBC_TUNABLES).
@@ -32,7 +37,7 @@ out="$root/results/runs/peer-$(date -u +%Y%m%dT%H%M%SZ)"
 sizes="256,1024,2048"
 rounds=3
 duration=10
-frames=20
+frames=match
 warmup=3
 interps="gouraud phong"
 
@@ -50,7 +55,7 @@ while (($#)); do
     *) echo "peer_glmark2: unknown argument '$1'" >&2; usage ;;
   esac
 done
-[[ "$rounds" =~ ^[1-9][0-9]*$ && "$frames" =~ ^[1-9][0-9]*$ && "$warmup" =~ ^[0-9]+$ &&
+[[ "$rounds" =~ ^[1-9][0-9]*$ && "$frames" =~ ^(match|[1-9][0-9]*)$ && "$warmup" =~ ^[0-9]+$ &&
    "$duration" =~ ^[0-9]+([.][0-9]+)?$ && "$sizes" =~ ^[1-9][0-9]*(,[1-9][0-9]*)*$ ]] ||
   { echo "peer_glmark2: bad --rounds, --frames, --warmup, --duration or --sizes" >&2; exit 2; }
 for tool in glmark2 xvfb-run; do
@@ -65,6 +70,7 @@ echo "schema_version,round,tool,backend,interp,scene,width,height,threads,frames
 load() { cut -d' ' -f1 /proc/loadavg; }
 threads=$(nproc)
 version_line=""
+glmark2_frames="" # frames glmark2 drew in its last cell (--frames match)
 
 # One glmark2 cell: the shading scene at WxH, its mean frame time.
 glmark2_cell() { # round interp w h
@@ -85,6 +91,7 @@ glmark2_cell() { # round interp w h
   [[ -n "$ms" || -n "$err" ]] || err="no FrameTime in glmark2's output"
   local n=""
   [[ -n "$fps" ]] && n=$(awk -v f="$fps" -v d="$duration" 'BEGIN { printf "%d", f * d + 0.5 }')
+  glmark2_frames=$n
   echo "1,$r,glmark2,llvmpipe-gl,$interp,bunny,$w,$h,$threads,$n,$ms,,,$l,$mesa,$version_line,$err" >>"$csv"
   [[ -z "$err" ]] || { echo "peer_glmark2: $err" >&2; return 1; }
 }
@@ -98,14 +105,18 @@ shadebench_cells() { # round w h interp...
   name="shadebench-r$r-$1-${w}x$h"
   cfg="$out/peer-sweeps/$name.toml"
   dir="$out/peer-sweeps/$name"
-  local list
+  local list cell_frames=$frames
   list=$(printf '"%s", ' "$@")
+  if [[ "$frames" == match ]]; then
+    cell_frames=${glmark2_frames:-0}
+    ((cell_frames >= 20)) || cell_frames=20 # glmark2 failed or drew almost nothing
+  fi
   cat >"$cfg" <<EOF
 description = "peer_glmark2.sh: round $r"
 backends = ["lavapipe", "soft"]
 interps = [${list%, }]
 resolutions = [[$w, $h]]
-frames = $frames
+frames = $cell_frames
 warmup = $warmup
 [[scenes]]
 file = "$scene"

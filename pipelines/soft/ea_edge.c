@@ -22,6 +22,7 @@ void sb_ea_edge_init(ea_edge *ed, const sb_wvert *a, const sb_wvert *b) {
     double k = 4.0 * s * s;
     ed->k = (sb_v4d){k, k, k, k};
     ed->next_anchor = INT_MIN;
+    ed->anchor_j = INT_MIN;
 }
 
 void sb_ea_edge_eval(const ea_edge *ed, int j, double out[3]) {
@@ -50,8 +51,9 @@ static void ea_edge_anchor(ea_edge *ed, int j) {
         sb_ea_edge_eval(ed, j + 1, n1);
         for (int i = 0; i < 3; ++i) e[i] = n1[i] - n0[i];
     }
-    ed->n = (sb_v4d){n0[0], n0[1], n0[2], 0.0};
-    ed->e = (sb_v4d){e[0], e[1], e[2], 0.0};
+    ed->n = ed->an = (sb_v4d){n0[0], n0[1], n0[2], 0.0};
+    ed->e = ed->ae = (sb_v4d){e[0], e[1], e[2], 0.0};
+    ed->anchor_j = j;
     ed->j = j;
     ed->next_anchor = j + SB_EA_EDGE_ANCHOR;
 }
@@ -64,7 +66,16 @@ void sb_ea_edge_seek_far(ea_edge *ed, int j, sb_v4f *out) {
         return;
     }
     int anchor = ed->j_top + (j - ed->j_top) / SB_EA_EDGE_ANCHOR * SB_EA_EDGE_ANCHOR;
-    if (ed->j == INT_MIN || ed->j > j || ed->j < anchor) ea_edge_anchor(ed, anchor);
+    if (ed->j == INT_MIN || ed->j > j || ed->j < anchor) {
+        if (ed->anchor_j == anchor) { /* the other triangle of a shared edge was here: its anchor is kept */
+            ed->n = ed->an;
+            ed->e = ed->ae;
+            ed->j = anchor;
+            ed->next_anchor = anchor + SB_EA_EDGE_ANCHOR;
+        } else {
+            ea_edge_anchor(ed, anchor);
+        }
+    }
     while (ed->j < j) ea_edge_step(ed);
     *out = ea_edge_normal_f(ed);
 }

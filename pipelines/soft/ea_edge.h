@@ -33,7 +33,9 @@ typedef struct ea_edge {
     int j_top;          /* first row of the edge; anchors at j_top + m K */
     int j;              /* row of the state below, INT_MIN when none (always for NEAREST) */
     int next_anchor;    /* the first anchor row after j */
+    int anchor_j;       /* the row of the saved anchor state below, INT_MIN when none */
     sb_v4d n, e, k;     /* the state: n(j), n(j+1) - n(j); k in every lane */
+    sb_v4d an, ae;      /* the state at row anchor_j, as ea_edge_anchor made it */
     double cot, sw, hk; /* cot(theta), sin(w), 1 - cos(w) = 2 sin^2(w/2): ea_edge_anchor */
 } ea_edge;
 
@@ -69,9 +71,11 @@ static inline __attribute__((always_inline)) void ea_edge_seek(ea_edge *ed, int 
 }
 
 /* A triangle's three EA edges: the long one V0 -> V2 and the short ones V0 -> V1 and
- * V1 -> V2 (a short edge is set up only when it is not horizontal). */
+ * V1 -> V2 (a short edge is set up only when it is not horizontal, and points to a
+ * never-read edge otherwise). An edge depends only on its two vertices, so the
+ * rasterizer's edge cache (raster.c) shares it between the two triangles that have it. */
 typedef struct ea_tri {
-    ea_edge lng, s01, s12;
+    ea_edge *lng, *s01, *s12;
 } ea_tri;
 
 #endif

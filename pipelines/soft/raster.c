@@ -184,14 +184,16 @@ static void row_quadratic(const sb_raster_job *job, const tri_setup *t, const tr
     job->kernels->quadratic(&so, &ps);
 }
 
-/* A thread's EA edges of recently drawn triangles, so that a triangle's edge setup and
- * recurrence state carry over from one of its blocks to the next (direct-mapped by the
- * triangle's index; a miss just sets the edges up again). The state a row reads does not
- * depend on where the recurrence stood before (ea_edge_seek), so neither do the values. */
-#define SB_EA_CACHE 1024
+/* A thread's EA edges of recently drawn triangles, by their two vertices (direct-mapped
+ * by the vertex pair; a miss just sets the edge up again). An edge's setup and recurrence
+ * state depend only on its two vertices, so the two triangles that share an edge share
+ * its entry, and a triangle's edges carry over from one of its blocks to the next. The
+ * state a row reads does not depend on where the recurrence stood before (ea_edge_seek),
+ * so neither do the values. */
+#define SB_EA_CACHE 2048
 typedef struct ea_cache_entry {
-    uint32_t tri, frame; /* frame 0: empty (frame_no starts at 1) */
-    ea_tri et;
+    uint32_t a, b, frame; /* the vertices' indices; frame 0: empty (frame_no starts at 1) */
+    ea_edge ed;
 } ea_cache_entry;
 
 size_t sb_raster_ea_cache_bytes(void) { return SB_EA_CACHE * sizeof(ea_cache_entry); }
@@ -203,9 +205,9 @@ static inline __attribute__((always_inline)) void row_ea(const tri_setup *t, ea_
     span_out(t, j, i0, i1, o, &batch->o);
     double yc = j + 0.5;
     sb_v4f nlong, nshort;
-    ea_edge_seek(&et->lng, j, &nlong);
+    ea_edge_seek(et->lng, j, &nlong);
     ea_edge_seek(se, j, &nshort);
-    double xlong = et->lng.xa + et->lng.slope * (yc - et->lng.ya);
+    double xlong = et->lng->xa + et->lng->slope * (yc - et->lng->ya);
     double xshort = se->xa + se->slope * (yc - se->ya);
     /* The point with the smaller x is the left one. */
     int short_left = xshort < xlong;
@@ -214,7 +216,7 @@ static inline __attribute__((always_inline)) void row_ea(const tri_setup *t, ea_
     sb_v4f nl = short_left ? nshort : nlong, nr = short_left ? nlong : nshort;
     memcpy(batch->a, &nl, sizeof batch->a);
     memcpy(batch->b, &nr, sizeof batch->b);
-    if (et->lng.sl.skip | se->sl.skip) batch->o.bits |= SB_SKIP_NEAR_OPPOSITE;
+    if (et->lng->sl.skip | se->sl.skip) batch->o.bits |= SB_SKIP_NEAR_OPPOSITE;
 }
 
 /* ------------------------------------------------------------ the triangle */
@@ -238,22 +240,45 @@ static inline __attribute__((always_inline)) void tri_planes(tri_setup *t, const
     t->b2y = x1 / det;
 }
 
-/* The triangle's EA edges: from the thread's cache when this frame set them up in an
- * earlier block, else set up (into the cache entry, or into *local without a cache). */
-static inline __attribute__((always_inline)) ea_tri *
-tri_ea_edges(const sb_raster_job *job, uint32_t ti, const sb_wvert *const v[3], ea_cache_entry *cache, ea_tri *local) {
-    ea_cache_entry *ce = cache ? &cache[ti % SB_EA_CACHE] : NULL;
-    if (ce && ce->tri == ti && ce->frame == job->frame_no) return &ce->et;
-    ea_tri *et = local;
-    if (ce) {
-        ce->tri = ti;
-        ce->frame = job->frame_no;
-        et = &ce->et;
+/* The EA edge a -> b: from the thread's cache when this frame set it up already (for
+ * this triangle in an earlier block, or for the neighbour that shares it), else set up
+ * in its cache entry, or in *local without a cache or when the entry holds another edge
+ * of this triangle (taken: the triangle's entries so far; *slot: this edge's, or NULL). */
+static inline __attribute__((always_inline)) ea_edge *tri_ea_edge(const sb_raster_job *job, const sb_wvert *a,
+                                                                  const sb_wvert *b, ea_cache_entry *cache,
+                                                                  ea_cache_entry *const taken[2], ea_cache_entry **slot,
+                                                                  ea_edge *local) {
+    *slot = NULL;
+    if (cache) {
+        uint32_t ia = (uint32_t)(a - job->verts), ib = (uint32_t)(b - job->verts);
+        ea_cache_entry *ce = &cache[((ia * 0x9E3779B1u) ^ (ib * 0x85EBCA77u)) >> 20 & (SB_EA_CACHE - 1)];
+        int hit = ce->a == ia && ce->b == ib && ce->frame == job->frame_no;
+        if (hit || (ce != taken[0] && ce != taken[1])) {
+            *slot = ce; /* this triangle's now, hit or not: its other edges must not evict it */
+            if (!hit) {
+                ce->a = ia;
+                ce->b = ib;
+                ce->frame = job->frame_no;
+                sb_ea_edge_init(&ce->ed, a, b);
+            }
+            return &ce->ed;
+        }
     }
-    sb_ea_edge_init(&et->lng, v[0], v[2]);
-    if (v[1]->Y > v[0]->Y) sb_ea_edge_init(&et->s01, v[0], v[1]);
-    if (v[2]->Y > v[1]->Y) sb_ea_edge_init(&et->s12, v[1], v[2]);
-    return et;
+    sb_ea_edge_init(local, a, b);
+    return local;
+}
+
+/* The triangle's EA edges (ea_tri); local holds those the cache cannot. */
+static inline __attribute__((always_inline)) void tri_ea_edges(const sb_raster_job *job, const sb_wvert *const v[3],
+                                                               ea_cache_entry *cache, ea_tri *et, ea_edge local[3]) {
+    ea_cache_entry *taken[2] = {NULL, NULL};
+    et->lng = tri_ea_edge(job, v[0], v[2], cache, taken, &taken[0], &local[0]);
+    et->s01 = et->s12 = &local[1]; /* never read when horizontal */
+    if (v[1]->Y > v[0]->Y) et->s01 = tri_ea_edge(job, v[0], v[1], cache, taken, &taken[1], &local[1]);
+    if (v[2]->Y > v[1]->Y) {
+        ea_cache_entry *unused;
+        et->s12 = tri_ea_edge(job, v[1], v[2], cache, taken, &unused, &local[2]);
+    }
 }
 
 /* One covered span [i0, i1) of row j (its pixels in o) to its interpolant: set up and drawn, or for ea
@@ -272,7 +297,7 @@ static inline __attribute__((always_inline)) void tri_span(const sb_raster_job *
     case SB_INTERP_PHONG_F64: sb_row_phong_f64(job, t, j, i0, i1, o); break;
     case SB_INTERP_GOURAUD_F64: sb_row_gouraud_f64(job, t, j, i0, i1, o); break;
     case SB_INTERP_EA:
-        row_ea(t, et, j < jm ? &et->s01 : &et->s12, j, i0, i1, o, &batch[*nbatch]);
+        row_ea(t, et, j < jm ? et->s01 : et->s12, j, i0, i1, o, &batch[*nbatch]);
         if (++*nbatch == SB_EA_BATCH) {
             job->kernels->ea(&job->light, batch, *nbatch);
             *nbatch = 0;
@@ -315,9 +340,9 @@ static void raster_triangle(const sb_raster_job *job, uint32_t ti, int row_begin
     if (jb >= je) return;
     tri_setup t;
     tri_planes(&t, v, tri->flags);
-    ea_tri et_local, *etp = &et_local;
-    if (job->interp == SB_INTERP_EA || job->interp == SB_INTERP_EA_DIRECT)
-        etp = tri_ea_edges(job, ti, v, cache, &et_local);
+    ea_tri et = {NULL, NULL, NULL};
+    ea_edge et_local[3];
+    if (job->interp == SB_INTERP_EA || job->interp == SB_INTERP_EA_DIRECT) tri_ea_edges(job, v, cache, &et, et_local);
     tri_poly tp;
     if (is_poly_interp(job->interp)) tri_poly_setup(&t, job->scene, job->interp, &tp);
 
@@ -346,7 +371,7 @@ static void raster_triangle(const sb_raster_job *job, uint32_t ti, int row_begin
                          job->skip ? job->skip + row : NULL};
             ++stats->spans;
             stats->span_pixels += (size_t)(i1 - i0);
-            tri_span(job, &t, etp, &tp, j, jm, (int)i0, (int)i1, &o, batch, &nbatch);
+            tri_span(job, &t, &et, &tp, j, jm, (int)i0, (int)i1, &o, batch, &nbatch);
         }
         if (j >= block_end) break;
         seg_end = block_end;

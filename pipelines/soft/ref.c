@@ -86,9 +86,9 @@ void sb_row_ea_direct(const sb_raster_job *job, const tri_setup *t, ea_tri *et, 
     double yc = j + 0.5;
     int upper = 256 * (int64_t)j + 128 < t->v[1]->Y;
     const sb_wvert *sa = upper ? t->v[0] : t->v[1], *sb = upper ? t->v[1] : t->v[2];
-    ea_edge *se = upper ? &et->s01 : &et->s12;
+    ea_edge *se = upper ? et->s01 : et->s12;
     double nlong[3], nshort[3];
-    sb_ea_edge_eval(&et->lng, j, nlong);
+    sb_ea_edge_eval(et->lng, j, nlong);
     sb_ea_edge_eval(se, j, nshort);
     double xlong = edge_x_at(t->v[0], t->v[2], yc), xshort = edge_x_at(sa, sb, yc);
     int short_left = xshort < xlong;
@@ -96,7 +96,7 @@ void sb_row_ea_direct(const sb_raster_job *job, const tri_setup *t, ea_tri *et, 
     const double *nl = short_left ? nshort : nlong, *nr = short_left ? nlong : nshort;
     sb_slerp_d sl;
     sb_slerp_prepare(nl, nr, &sl);
-    uint8_t bits = (uint8_t)(t->flags | ((et->lng.sl.skip || se->sl.skip || sl.skip) ? SB_SKIP_NEAR_OPPOSITE : 0));
+    uint8_t bits = (uint8_t)(t->flags | ((et->lng->sl.skip || se->sl.skip || sl.skip) ? SB_SKIP_NEAR_OPPOSITE : 0));
     double inv_w = 1.0 / (xr - xl);
     for (int i = i0; i < i1; ++i) {
         double x = i + 0.5;

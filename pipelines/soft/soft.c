@@ -45,6 +45,8 @@ void sb_soft_destroy(sb_soft *ctx) {
 
 void sb_soft_set_threads(sb_soft *ctx, int threads) { ctx->threads_cap = threads > 0 ? threads : 0; }
 
+void sb_soft_set_ea_cache(sb_soft *ctx, int enabled) { ctx->ea_cache_off = !enabled; }
+
 int sb_soft_threads(const sb_soft *ctx) { return ctx->threads_cap > 0 ? ctx->threads_cap : cpu_count(); }
 
 int sb_grow(void **p, size_t *cap, size_t need, size_t elem) {
@@ -131,7 +133,7 @@ sb_status sb_soft_render(sb_soft *ctx, const sb_scene *scene, sb_interp interp, 
         .kernels = sb_span_kernels_get(),
         .stats = ctx->stats,
         .ea_cache = ctx->ea_cache,
-        .ea_cache_count = ctx->ea_cache_count,
+        .ea_cache_count = ctx->ea_cache_off ? 0 : ctx->ea_cache_count,
         .frame_no = ctx->frame_no,
     };
     sb_light_setup(scene, &job.light);

@@ -105,6 +105,11 @@ typedef enum sb_soft_ea_probe_kind {
 int sb_soft_ea_probe(const sb_scene *scene, sb_soft_ea_probe_kind kind, const float a[3], const float b[3], int n,
                      double *shade, double *normals);
 
+/* Test hook (tests/soft/test_simd.cpp): with enabled 0, the rasterizer sets every EA edge
+ * up for each triangle and row block, without its per-thread edge cache (raster.c), which
+ * shares an edge between the two triangles that have it. The image must not change. */
+void sb_soft_set_ea_cache(sb_soft *ctx, int enabled);
+
 /* For the stability table (issue 13): how often taylor's and quadratic's span kernels
  * restart their forward differences from the polynomial, in pixels (span.h). */
 int sb_soft_poly_restart_px(void);

@@ -102,11 +102,13 @@ struct sb_soft {
      * bucket_start[b + 1]) (rebuilt each frame into the same buffers). */
     uint32_t *bucket_start, *bucket_tris, *bucket_range;
     size_t bucket_start_cap, bucket_cap, bucket_range_cap;
-    /* Per thread: the EA edges of recently drawn triangles, carried from block to block
-     * (raster.c; SB_EA_CACHE entries each, made once). */
+    /* Per thread: the EA edges of recently drawn triangles by vertex pair, shared by the
+     * two triangles of an edge and carried from block to block (raster.c; SB_EA_CACHE
+     * entries each, made once). */
     void **ea_cache;
     int ea_cache_count;
     unsigned frame_no;
+    int ea_cache_off; /* sb_soft_set_ea_cache(ctx, 0) */
 };
 
 /* Grows *p to hold `need` elements of `elem` bytes (capacity doubling); -1 on failure. */

@@ -181,6 +181,42 @@ TEST(Threads, ImageIsBitIdenticalForEveryThreadCount) {
     }
 }
 
+TEST(Threads, EaEdgeCacheDoesNotChangeTheImage) {
+    // The rasterizer's EA edge cache shares an edge's setup and recurrence state between the
+    // two triangles that have it and between a triangle's row blocks (raster.c). With it off,
+    // every triangle sets its edges up afresh in every block: the same bits must come out.
+    // Level 6 at 640 px has 81,920 triangles of 1-3 px, whose edges all have neighbours and
+    // many collide in the direct-mapped cache; level 1 at 1031 px has edges of hundreds of
+    // rows, whose anchors a neighbour re-enters from the anchor state the first one kept.
+    struct Case {
+        int level, w, h;
+    };
+    for (Case c : {Case{6, 640, 640}, Case{1, 1031, 1031}}) {
+        sb::Scene sc = sbt::scene_from_text(sphere_toml(c.level, 0.4), c.w, c.h);
+        for (sb_interp ip : {SB_INTERP_EA, SB_INTERP_EA_DIRECT})
+            for (int t : {1, 2}) {
+                std::vector<float> img[2];
+                for (int on : {0, 1}) {
+                    sb_soft *ctx = sb_soft_create();
+                    sb_soft_set_threads(ctx, t);
+                    sb_soft_set_ea_cache(ctx, on);
+                    for (int frame = 0; frame < 2; ++frame) // the second frame meets the first's entries
+                        ASSERT_EQ(sb_soft_render(ctx, &sc.desc, ip, c.w, c.h, SB_SOFT_NORMALS), SB_OK);
+                    sb_soft_frame f;
+                    sb_soft_get_frame(ctx, &f);
+                    size_t n = size_t(c.w) * c.h;
+                    img[on].assign(f.shade, f.shade + n);
+                    img[on].insert(img[on].end(), f.normals, f.normals + 3 * n);
+                    sb_soft_destroy(ctx);
+                }
+                size_t differ = 0;
+                for (size_t i = 0; i < img[0].size(); ++i)
+                    differ += std::memcmp(&img[0][i], &img[1][i], sizeof(float)) != 0;
+                EXPECT_EQ(differ, 0u) << sb_interp_name(ip) << " level " << c.level << " threads " << t;
+            }
+    }
+}
+
 TEST(Threads, FlagsDoNotChangeTheShade) {
     // The skip mask and normals are written by the same kernels: the shade stays the same.
     sb::Scene sc = sbt::scene_from_text(sphere_toml(2, 0.4), 256, 256);
