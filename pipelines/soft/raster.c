@@ -71,26 +71,40 @@ static void phong_nearest_cb(const void *ctx, int i, float n[3]) {
     for (int q = 0; q < 3; ++q) n[q] = (float)nd[q];
 }
 
+/* What phong's rows of a triangle share: the normal's step per pixel dn (the normal is
+ * linear in window x and y), its N.L and N.H steps and |dn|^2, in double. */
+typedef struct tri_phong {
+    double dn[3], dnl, dnh, cc;
+} tri_phong;
+
+static inline __attribute__((always_inline)) void tri_phong_setup(const tri_setup *t, const sb_scene *sc,
+                                                                  tri_phong *p) {
+    const sb_wvert *a = t->v[0], *b = t->v[1], *c = t->v[2];
+    p->dnl = p->dnh = p->cc = 0.0;
+    for (int q = 0; q < 3; ++q) {
+        p->dn[q] = t->b1x * (b->nd[q] - a->nd[q]) + t->b2x * (c->nd[q] - a->nd[q]);
+        p->dnl += p->dn[q] * sc->light_eye[q];
+        p->dnh += p->dn[q] * sc->half_eye[q];
+        p->cc += p->dn[q] * p->dn[q];
+    }
+}
+
 /* The row's linear normal n(k) = n0 + k dn in double, reduced to what the kernel steps:
  * N.L and N.H of n (linear in k) and |n|^2 centred at its minimum (sb_phong_span). */
-static void row_phong(const sb_raster_job *job, const tri_setup *t, int j, int i0, int i1, row_out *o) {
+static void row_phong(const sb_raster_job *job, const tri_setup *t, const tri_phong *tph, int j, int i0, int i1,
+                      row_out *o) {
     const sb_wvert *a = t->v[0], *b = t->v[1], *c = t->v[2];
     const sb_scene *sc = job->scene;
     sb_span_out so;
     span_out(t, j, i0, i1, o, &so);
-    double yc = j + 0.5, xs = i0 + 0.5, n0[3], dn[3];
-    for (int q = 0; q < 3; ++q) {
-        n0[q] = lerp3(t, a->nd[q], b->nd[q], c->nd[q], xs, yc);
-        dn[q] = t->b1x * (b->nd[q] - a->nd[q]) + t->b2x * (c->nd[q] - a->nd[q]);
-    }
+    double yc = j + 0.5, xs = i0 + 0.5, n0[3];
+    const double *dn = tph->dn;
+    for (int q = 0; q < 3; ++q) n0[q] = lerp3(t, a->nd[q], b->nd[q], c->nd[q], xs, yc);
     sb_phong_span ps;
-    double nl0 = 0, dnl = 0, nh0 = 0, dnh = 0, cc = 0, nd = 0;
+    double nl0 = 0, dnl = tph->dnl, nh0 = 0, dnh = tph->dnh, cc = tph->cc, nd = 0;
     for (int q = 0; q < 3; ++q) {
         nl0 += n0[q] * sc->light_eye[q];
-        dnl += dn[q] * sc->light_eye[q];
         nh0 += n0[q] * sc->half_eye[q];
-        dnh += dn[q] * sc->half_eye[q];
-        cc += dn[q] * dn[q];
         nd += n0[q] * dn[q];
     }
     /* |n(k)|^2 = |n0|^2 + 2 nd k + cc k^2, written about kc, the point of the span
@@ -284,8 +298,8 @@ static inline __attribute__((always_inline)) void tri_ea_edges(const sb_raster_j
 /* One covered span [i0, i1) of row j (its pixels in o) to its interpolant: set up and drawn, or for ea
  * queued in the batch (drawn SB_EA_BATCH at a time). jm is V1's row. */
 static inline __attribute__((always_inline)) void tri_span(const sb_raster_job *job, const tri_setup *t, ea_tri *et,
-                                                           const tri_poly *tp, int j, int jm, int i0, int i1,
-                                                           row_out *o, sb_ea_row *batch, int *nbatch) {
+                                                           const tri_poly *tp, const tri_phong *tph, int j, int jm,
+                                                           int i0, int i1, row_out *o, sb_ea_row *batch, int *nbatch) {
     if (job->flags & SB_SOFT_BARE) {
         row_bare(job, t, j, i0, i1, o);
         return;
@@ -293,7 +307,7 @@ static inline __attribute__((always_inline)) void tri_span(const sb_raster_job *
     SB_GATE_SLOW(SOFT_ALL, (i1 - i0 + 7) / 8);
     switch (job->interp) {
     case SB_INTERP_GOURAUD: row_gouraud(job, t, j, i0, i1, o); break;
-    case SB_INTERP_PHONG: row_phong(job, t, j, i0, i1, o); break;
+    case SB_INTERP_PHONG: row_phong(job, t, tph, j, i0, i1, o); break;
     case SB_INTERP_PHONG_F64: sb_row_phong_f64(job, t, j, i0, i1, o); break;
     case SB_INTERP_GOURAUD_F64: sb_row_gouraud_f64(job, t, j, i0, i1, o); break;
     case SB_INTERP_EA:
@@ -345,6 +359,8 @@ static void raster_triangle(const sb_raster_job *job, uint32_t ti, int row_begin
     if (job->interp == SB_INTERP_EA || job->interp == SB_INTERP_EA_DIRECT) tri_ea_edges(job, v, cache, &et, et_local);
     tri_poly tp;
     if (is_poly_interp(job->interp)) tri_poly_setup(&t, job->scene, job->interp, &tp);
+    tri_phong tph = {{0.0, 0.0, 0.0}, 0.0, 0.0, 0.0};
+    if (job->interp == SB_INTERP_PHONG) tri_phong_setup(&t, job->scene, &tph);
 
     int jm = (int)ceil_div((int64_t)v[1]->Y - 128, 256); /* rows below use V1->V2 */
     edge_x el, er;
@@ -371,7 +387,7 @@ static void raster_triangle(const sb_raster_job *job, uint32_t ti, int row_begin
                          job->skip ? job->skip + row : NULL};
             ++stats->spans;
             stats->span_pixels += (size_t)(i1 - i0);
-            tri_span(job, &t, &et, &tp, j, jm, (int)i0, (int)i1, &o, batch, &nbatch);
+            tri_span(job, &t, &et, &tp, &tph, j, jm, (int)i0, (int)i1, &o, batch, &nbatch);
         }
         if (j >= block_end) break;
         seg_end = block_end;
