@@ -35,9 +35,9 @@ python3 tests/hostile/run_corpus.py --shadebench build-asan/shadebench --mode sa
 
 # A build that exists only for the gate's own tests: soft phong about x1.4 slower
 # (tests/scripts/test_compare*.py; pipelines/soft/gate_slowdown.h). Only the shadebench target.
-stage "gate test variant (SB_GATE_SLOWDOWN=SOFT_PHONG=110, shadebench only)"
+stage "gate test variant (SB_GATE_SLOWDOWN=SOFT_PHONG=60, shadebench only)"
 cmake -S . -B build/gate-variant -G Ninja -DCMAKE_BUILD_TYPE=Release -DSB_TESTS=OFF \
-  -DSB_GATE_SLOWDOWN=SOFT_PHONG=110 >/dev/null
+  -DSB_GATE_SLOWDOWN=SOFT_PHONG=60 >/dev/null
 cmake --build build/gate-variant -j"$(nproc)" --target shadebench >/dev/null
 
 stage "report and gate tests (pytest; quick sweeps into build/quick-runs, real compare runs)"

@@ -3,10 +3,14 @@ test_compare_stats.py; issue 11): the two builds, a config writer, the compare a
 gate.py --ab runs, the parsers of gate's table, and the module fixtures.
 
 The builds: SB_SHADEBENCH (default build/shadebench) and SB_GATE_VARIANT (default
-build/gate-variant/shadebench), the project built with -DSB_GATE_SLOWDOWN=SOFT_PHONG=110:
-an extra loop in the soft phong span kernel that makes soft phong x1.4-x2.7 slower per cell
-of the config below (x1.79 over the three, 2026-12-24), the case the committed-baseline gate
-could not see (issue 11). scripts/test.sh builds both.
+build/gate-variant/shadebench), the project built with -DSB_GATE_SLOWDOWN=SOFT_PHONG=60:
+an extra loop in the soft phong span kernel that makes soft phong about x1.4 slower over the
+cells of the config below, the case the committed-baseline gate could not see (issue 11).
+The loop's cost is fixed per 8 pixels, so each speed-up of phong itself makes it weigh
+more: 110 iterations gave x1.50 on 2026-12-15 and x1.82-x2.11 after the integer power and
+phong's per-triangle constants (2026-12-24), when a 2-round estimate above x2 failed
+test_two_rounds_are_inconclusive_with_their_mde in CI; 50 gave x1.35 and 60 x1.43, x1.46 in
+16-round runs (2026-12-24, 14:10). scripts/test.sh builds both.
 """
 from __future__ import annotations
 
@@ -34,7 +38,7 @@ ENV = dict(os.environ, VK_DRIVER_FILES=os.environ.get(
 
 def need(path: Path) -> Path:
     assert path.is_file(), (f"{path}: missing; scripts/test.sh builds it (the variant: cmake -S . "
-                            "-B build/gate-variant -DSB_GATE_SLOWDOWN=SOFT_PHONG=110 -DSB_TESTS=OFF "
+                            "-B build/gate-variant -DSB_GATE_SLOWDOWN=SOFT_PHONG=60 -DSB_TESTS=OFF "
                             "&& cmake --build build/gate-variant --target shadebench)")
     return path
 
