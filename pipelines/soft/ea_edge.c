@@ -34,6 +34,13 @@ void sb_ea_edge_eval(const ea_edge *ed, int j, double out[3]) {
  * differences to B + w without cancellation (1 - cos w = hk):
  *   d wb = (cos B sin w - sin B hk) / sin theta,  d wa = -wa hk - (cot theta cos B + sin B) sin w. */
 static void ea_edge_anchor(ea_edge *ed, int j) {
+    ed->j = j;
+    ed->next_anchor = j + SB_EA_EDGE_ANCHOR;
+    if (ed->anchor_j == j) { /* made before (the other triangle of a shared edge): kept */
+        ed->n = ed->an;
+        ed->e = ed->ae;
+        return;
+    }
     double n0[3], e[3];
     if (ed->sl.mode == SB_SLERP_SIN) {
         double t = ((j + 0.5) - ed->ya) * ed->inv_dy, B = t * ed->sl.theta;
@@ -54,8 +61,6 @@ static void ea_edge_anchor(ea_edge *ed, int j) {
     ed->n = ed->an = (sb_v4d){n0[0], n0[1], n0[2], 0.0};
     ed->e = ed->ae = (sb_v4d){e[0], e[1], e[2], 0.0};
     ed->anchor_j = j;
-    ed->j = j;
-    ed->next_anchor = j + SB_EA_EDGE_ANCHOR;
 }
 
 void sb_ea_edge_seek_far(ea_edge *ed, int j, sb_v4f *out) {
@@ -66,16 +71,7 @@ void sb_ea_edge_seek_far(ea_edge *ed, int j, sb_v4f *out) {
         return;
     }
     int anchor = ed->j_top + (j - ed->j_top) / SB_EA_EDGE_ANCHOR * SB_EA_EDGE_ANCHOR;
-    if (ed->j == INT_MIN || ed->j > j || ed->j < anchor) {
-        if (ed->anchor_j == anchor) { /* the other triangle of a shared edge was here: its anchor is kept */
-            ed->n = ed->an;
-            ed->e = ed->ae;
-            ed->j = anchor;
-            ed->next_anchor = anchor + SB_EA_EDGE_ANCHOR;
-        } else {
-            ea_edge_anchor(ed, anchor);
-        }
-    }
+    if (ed->j == INT_MIN || ed->j > j || ed->j < anchor) ea_edge_anchor(ed, anchor);
     while (ed->j < j) ea_edge_step(ed);
     *out = ea_edge_normal_f(ed);
 }

@@ -257,18 +257,16 @@ static inline __attribute__((always_inline)) void tri_planes(tri_setup *t, const
 /* The EA edge a -> b: from the thread's cache when this frame set it up already (for
  * this triangle in an earlier block, or for the neighbour that shares it), else set up
  * in its cache entry, or in *local without a cache or when the entry holds another edge
- * of this triangle (taken: the triangle's entries so far; *slot: this edge's, or NULL). */
+ * of this triangle. taken[] holds the triangle's entries; the edge's goes to taken[k]. */
 static inline __attribute__((always_inline)) ea_edge *tri_ea_edge(const sb_raster_job *job, const sb_wvert *a,
                                                                   const sb_wvert *b, ea_cache_entry *cache,
-                                                                  ea_cache_entry *const taken[2], ea_cache_entry **slot,
-                                                                  ea_edge *local) {
-    *slot = NULL;
+                                                                  ea_cache_entry *taken[3], int k, ea_edge *local) {
     if (cache) {
         uint32_t ia = (uint32_t)(a - job->verts), ib = (uint32_t)(b - job->verts);
         ea_cache_entry *ce = &cache[((ia * 0x9E3779B1u) ^ (ib * 0x85EBCA77u)) >> 20 & (SB_EA_CACHE - 1)];
         int hit = ce->a == ia && ce->b == ib && ce->frame == job->frame_no;
         if (hit || (ce != taken[0] && ce != taken[1])) {
-            *slot = ce; /* this triangle's now, hit or not: its other edges must not evict it */
+            taken[k] = ce; /* this triangle's now, hit or not: its other edges must not evict it */
             if (!hit) {
                 ce->a = ia;
                 ce->b = ib;
@@ -285,14 +283,11 @@ static inline __attribute__((always_inline)) ea_edge *tri_ea_edge(const sb_raste
 /* The triangle's EA edges (ea_tri); local holds those the cache cannot. */
 static inline __attribute__((always_inline)) void tri_ea_edges(const sb_raster_job *job, const sb_wvert *const v[3],
                                                                ea_cache_entry *cache, ea_tri *et, ea_edge local[3]) {
-    ea_cache_entry *taken[2] = {NULL, NULL};
-    et->lng = tri_ea_edge(job, v[0], v[2], cache, taken, &taken[0], &local[0]);
+    ea_cache_entry *taken[3] = {NULL, NULL, NULL};
+    et->lng = tri_ea_edge(job, v[0], v[2], cache, taken, 0, &local[0]);
     et->s01 = et->s12 = &local[1]; /* never read when horizontal */
-    if (v[1]->Y > v[0]->Y) et->s01 = tri_ea_edge(job, v[0], v[1], cache, taken, &taken[1], &local[1]);
-    if (v[2]->Y > v[1]->Y) {
-        ea_cache_entry *unused;
-        et->s12 = tri_ea_edge(job, v[1], v[2], cache, taken, &unused, &local[2]);
-    }
+    if (v[1]->Y > v[0]->Y) et->s01 = tri_ea_edge(job, v[0], v[1], cache, taken, 1, &local[1]);
+    if (v[2]->Y > v[1]->Y) et->s12 = tri_ea_edge(job, v[1], v[2], cache, taken, 2, &local[2]);
 }
 
 /* One covered span [i0, i1) of row j (its pixels in o) to its interpolant: set up and drawn, or for ea

@@ -6,8 +6,9 @@
  * pl is not clamped above: the approximation's overshoot stays visible in the shade.
  * The power is spec_pow's rounded form (span_write.h): vpowi for an integer shininess up
  * to SB_POW_INT_MAX (double products, as phong's), else vpow01r (span_math.h), phong's
- * vectorized power with rounded products; either way both kernel builds give the same bits (it was one libm powf call per lane,
- * which made taylor 1.13-1.65x phong's time on specular scenes, PERFORMANCE.md). */
+ * vectorized power with rounded products. Either way both kernel builds give the same
+ * bits (it was one libm powf call per lane, which made taylor 1.13-1.65x phong's time on
+ * specular scenes, PERFORMANCE.md). */
 
 static inline __attribute__((always_inline)) void taylor_loop(const sb_light_f *lt, const sb_span_out *o,
                                                               const sb_poly_span *ps, const int kd, const int ks,
