@@ -200,7 +200,42 @@ int sb_soft_clip_probe(const sb_scene *scene, int width, int height, const doubl
     return count;
 }
 
-int sb_geometry(sb_soft *ctx, const sb_scene *scene, sb_interp interp, int width, int height) {
+/* One mesh's vertices through the stages: model-view, projection, the normal, the outcode
+ * and, inside every plane, the window vertex. Each vertex depends on itself only, so the
+ * vertices are split among the pool's threads in contiguous ranges, and the values do not
+ * depend on the split. */
+typedef struct vert_job {
+    const frame_geo *g;
+    const sb_mesh *mesh;
+    const double *mv, *nm;
+    cvert *cv;        /* the mesh's first */
+    uint8_t *outcode; /* the mesh's first */
+    sb_wvert *verts;  /* the mesh's first */
+} vert_job;
+
+static void vert_range(const void *arg, int index, int count) {
+    const vert_job *j = arg;
+    const sb_mesh *mesh = j->mesh;
+    const frame_geo *g = j->g;
+    size_t n = mesh->vertex_count, lo = n * (size_t)index / (size_t)count, hi = n * (size_t)(index + 1) / (size_t)count;
+    for (size_t i = lo; i < hi; ++i) {
+        const double *p = mesh->positions + 3 * i;
+        double ph[4] = {p[0], p[1], p[2], 1.0}, eye[4];
+        cvert *c = &j->cv[i];
+        sb_transform_point(j->mv, ph, eye);
+        if (g->screen) memcpy(c->p, eye, sizeof eye);
+        else sb_transform_point(g->scene->camera.proj, eye, c->p);
+        sb_transform_normal(j->nm, mesh->normals + 3 * i, c->n);
+        j->outcode[i] = (uint8_t)outcode(g, c->p);
+        if (!j->outcode[i]) to_window(g, c, &j->verts[i]);
+    }
+}
+
+/* Below this many vertices a mesh is not worth waking the pool for (one run costs tens of
+ * microseconds; a vertex about 0.1). */
+#define SB_VERT_SPLIT_MIN 4096
+
+int sb_geometry(sb_soft *ctx, const sb_scene *scene, sb_interp interp, int width, int height, int threads) {
     frame_geo g = frame_geo_of(scene, interp, width, height);
     size_t total = 0;
     ctx->triangles_in = 0;
@@ -225,22 +260,12 @@ int sb_geometry(sb_soft *ctx, const sb_scene *scene, sb_interp interp, int width
     size_t base = 0;
     for (size_t m = 0; m < scene->mesh_count; ++m) {
         const sb_mesh *mesh = &scene->meshes[m];
-        double mv[16], mvp[16], nm[9];
-        sb_mat_mul(mv, scene->camera.view, mesh->model); /* model-view */
-        if (g.screen) memcpy(mvp, mv, sizeof mvp);
-        else sb_mat_mul(mvp, scene->camera.proj, mv); /* projection */
+        double mv[16], nm[9];
+        sb_mat_mul(mv, scene->camera.view, mesh->model); /* model-view; the projection follows it */
         if (sb_mat_normal(nm, mv)) return -2;
-        for (size_t i = 0; i < mesh->vertex_count; ++i) {
-            const double *p = mesh->positions + 3 * i;
-            double ph[4] = {p[0], p[1], p[2], 1.0}, eye[4];
-            cvert *c = &cv[base + i];
-            sb_transform_point(mv, ph, eye);
-            if (g.screen) memcpy(c->p, eye, sizeof eye);
-            else sb_transform_point(scene->camera.proj, eye, c->p);
-            sb_transform_normal(nm, mesh->normals + 3 * i, c->n);
-            ctx->outcode[base + i] = (uint8_t)outcode(&g, c->p);
-            if (!ctx->outcode[base + i]) to_window(&g, c, &ctx->verts[base + i]);
-        }
+        vert_job job = {&g, mesh, mv, nm, cv + base, ctx->outcode + base, ctx->verts + base};
+        int split = mesh->vertex_count >= SB_VERT_SPLIT_MIN ? threads : 1;
+        sb_pool_run(&ctx->pool, vert_range, &job, split);
         base += mesh->vertex_count;
     }
     base = 0;

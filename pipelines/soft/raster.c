@@ -28,7 +28,7 @@ static inline void span_out(const tri_setup *t, int j, int i0, int i1, row_out *
     so->i0 = i0;
     so->i1 = i1;
     so->z0 = (float)lerp3(t, a->z, b->z, c->z, i0 + 0.5, j + 0.5);
-    so->dz = (float)(t->b1x * (b->z - a->z) + t->b2x * (c->z - a->z));
+    so->dz = t->dz;
     so->bits = t->flags;
 }
 
@@ -46,7 +46,7 @@ static void row_gouraud(const sb_raster_job *job, const tri_setup *t, int j, int
     float n0[3], dn[3];
     double yc = j + 0.5, xs = i0 + 0.5;
     g.s0 = (float)lerp3(t, a->shade, b->shade, c->shade, xs, yc);
-    g.ds = (float)(t->b1x * (b->shade - a->shade) + t->b2x * (c->shade - a->shade));
+    g.ds = t->ds;
     g.n0 = g.dn = NULL;
     if (o->normals) {
         for (int q = 0; q < 3; ++q) {
@@ -252,6 +252,8 @@ static inline __attribute__((always_inline)) void tri_planes(tri_setup *t, const
     t->b1y = -x2 / det;
     t->b2x = -y1 / det;
     t->b2y = x1 / det;
+    t->dz = (float)(t->b1x * (v[1]->z - v[0]->z) + t->b2x * (v[2]->z - v[0]->z));
+    t->ds = (float)(t->b1x * (v[1]->shade - v[0]->shade) + t->b2x * (v[2]->shade - v[0]->shade));
 }
 
 /* The EA edge a -> b: from the thread's cache when this frame set it up already (for

@@ -94,14 +94,14 @@ sb_status sb_soft_render(sb_soft *ctx, const sb_scene *scene, sb_interp interp, 
     if (width < 1 || height < 1 || width > 16384 || height > 16384) return SB_ERR_SIZE;
     if ((unsigned)interp >= SB_INTERP_COUNT) return SB_ERR_SCENE;
     if (ensure_pixels(ctx, width, height, flags)) return SB_ERR_NOMEM;
-    int rc = sb_geometry(ctx, scene, interp, width, height);
-    if (rc == -1) return SB_ERR_NOMEM;
-    if (rc == -2) return SB_ERR_SCENE;
-    if (sb_bucket_triangles(ctx)) return SB_ERR_NOMEM;
     int threads = sb_soft_threads(ctx);
     int max_threads = (height + SB_ROW_BLOCK - 1) / SB_ROW_BLOCK;
     if (threads > max_threads) threads = max_threads;
     if (sb_pool_start(&ctx->pool, threads - 1)) threads = 1;
+    int rc = sb_geometry(ctx, scene, interp, width, height, threads);
+    if (rc == -1) return SB_ERR_NOMEM;
+    if (rc == -2) return SB_ERR_SCENE;
+    if (sb_bucket_triangles(ctx)) return SB_ERR_NOMEM;
     if (sb_grow((void **)&ctx->stats, &ctx->stats_cap, (size_t)threads, sizeof(sb_thread_stats))) return SB_ERR_NOMEM;
     if ((interp == SB_INTERP_EA || interp == SB_INTERP_EA_DIRECT) && ctx->ea_cache_count < threads) {
         void **c = realloc(ctx->ea_cache, (size_t)threads * sizeof *c);

@@ -114,9 +114,11 @@ struct sb_soft {
 /* Grows *p to hold `need` elements of `elem` bytes (capacity doubling); -1 on failure. */
 int sb_grow(void **p, size_t *cap, size_t need, size_t elem);
 /* The frame's geometry (clip.c): vertices transformed, clipped at the near plane and the
- * guard band, snapped, culled, into ctx->verts and ctx->tris. -1: out of memory, -2: a
+ * guard band, snapped, culled, into ctx->verts and ctx->tris. The vertices of large meshes
+ * are split among `threads` threads of ctx->pool (started with threads - 1 workers); the
+ * triangles are set up in file order on the calling thread. -1: out of memory, -2: a
  * singular model-view. */
-int sb_geometry(sb_soft *ctx, const sb_scene *scene, sb_interp interp, int width, int height);
+int sb_geometry(sb_soft *ctx, const sb_scene *scene, sb_interp interp, int width, int height, int threads);
 /* Buckets ctx->tris by the SB_ROW_BLOCK-row blocks they overlap (bucket.c); -1 on failure. */
 int sb_bucket_triangles(sb_soft *ctx);
 

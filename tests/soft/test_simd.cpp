@@ -141,14 +141,23 @@ TEST(Simd, EaSpanDoesNotDependOnTheSpansBatchedWithIt) {
 }
 
 namespace {
-std::string sphere_toml(int level, double ks) {
-    return "name = \"sphere\"\n[camera]\neye = [0.0, 0.0, 3.0]\ntarget = [0.0, 0.0, 0.0]\n"
+std::string sphere_toml(int level, double ks, const char *eye = "[0.0, 0.0, 3.0]") {
+    return "name = \"sphere\"\n[camera]\neye = " + std::string(eye) +
+           "\ntarget = [0.0, 0.0, 0.0]\n"
            "fovy_deg = 41.0\n[light]\ndirection = [0.3, 0.4, 1.0]\n[material]\nkd = 0.8\nks = " +
            std::to_string(ks) + "\n[[mesh]]\ngenerator = \"icosphere\"\nlevel = " + std::to_string(level) + "\n";
 }
 
-std::vector<float> render_raw(const sb::Scene &sc, sb_interp ip, int w, int h, int threads, unsigned flags) {
+// One frame of sc. With `before`, the context first renders that scene's frame on one
+// thread, so that whatever the frame of sc does not write itself holds the other scene's
+// values.
+std::vector<float> render_raw(const sb::Scene &sc, sb_interp ip, int w, int h, int threads, unsigned flags,
+                              const sb::Scene *before = nullptr) {
     sb_soft *ctx = sb_soft_create();
+    if (before) {
+        sb_soft_set_threads(ctx, 1);
+        EXPECT_EQ(sb_soft_render(ctx, &before->desc, ip, w, h, flags), SB_OK);
+    }
     sb_soft_set_threads(ctx, threads);
     EXPECT_EQ(sb_soft_render(ctx, &sc.desc, ip, w, h, flags), SB_OK);
     sb_soft_frame f;
@@ -165,20 +174,27 @@ std::vector<float> render_raw(const sb::Scene &sc, sb_interp ip, int w, int h, i
 } // namespace
 
 TEST(Threads, ImageIsBitIdenticalForEveryThreadCount) {
-    for (double ks : {0.0, 0.4}) {
-        sb::Scene sc = sbt::scene_from_text(sphere_toml(3, ks), 301, 517);
-        for (sb_interp ip : {SB_INTERP_GOURAUD, SB_INTERP_PHONG, SB_INTERP_EA, SB_INTERP_EA_DIRECT, SB_INTERP_TAYLOR,
-                             SB_INTERP_QUADRATIC, SB_INTERP_TAYLOR_F64, SB_INTERP_QUADRATIC_F64})
-            for (unsigned flags : {0u, unsigned(SB_SOFT_SKIP | SB_SOFT_NORMALS)}) {
-                std::vector<float> one = render_raw(sc, ip, 301, 517, 1, flags);
-                for (int t : {2, 3, 7}) {
-                    std::vector<float> many = render_raw(sc, ip, 301, 517, t, flags);
-                    ASSERT_EQ(one.size(), many.size());
-                    EXPECT_EQ(std::memcmp(one.data(), many.data(), one.size() * sizeof(float)), 0)
-                        << sb_interp_name(ip) << " threads " << t << " flags " << flags << " ks " << ks;
+    // Level 3 (642 vertices) has its vertices transformed on one thread; level 5 (10,242)
+    // has them split among the threads too (clip.c, SB_VERT_SPLIT_MIN). The threaded
+    // renders come after a frame of another camera in the same context, so a vertex or
+    // pixel that a thread count leaves unwritten keeps that frame's value and shows.
+    for (int level : {3, 5})
+        for (double ks : {0.0, 0.4}) {
+            sb::Scene sc = sbt::scene_from_text(sphere_toml(level, ks), 301, 517);
+            sb::Scene other = sbt::scene_from_text(sphere_toml(level, ks, "[0.4, 1.1, 2.6]"), 301, 517);
+            for (sb_interp ip : {SB_INTERP_GOURAUD, SB_INTERP_PHONG, SB_INTERP_EA, SB_INTERP_EA_DIRECT,
+                                 SB_INTERP_TAYLOR, SB_INTERP_QUADRATIC, SB_INTERP_TAYLOR_F64, SB_INTERP_QUADRATIC_F64})
+                for (unsigned flags : {0u, unsigned(SB_SOFT_SKIP | SB_SOFT_NORMALS)}) {
+                    std::vector<float> one = render_raw(sc, ip, 301, 517, 1, flags);
+                    for (int t : {2, 3, 7}) {
+                        std::vector<float> many = render_raw(sc, ip, 301, 517, t, flags, &other);
+                        ASSERT_EQ(one.size(), many.size());
+                        EXPECT_EQ(std::memcmp(one.data(), many.data(), one.size() * sizeof(float)), 0)
+                            << sb_interp_name(ip) << " level " << level << " threads " << t << " flags " << flags
+                            << " ks " << ks;
+                    }
                 }
-            }
-    }
+        }
 }
 
 TEST(Threads, EaEdgeCacheDoesNotChangeTheImage) {

@@ -7,14 +7,20 @@ add_executable(vk_tests
   vk_agreement_tests.cpp
   vk_poly_tests.cpp
   vk_failure_tests.cpp
-  vk_far_tests.cpp)
+  vk_far_tests.cpp
+  vk_transform_tests.cpp)
 target_include_directories(vk_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vk_tests PRIVATE sb_vulkan sb_soft sb_meshes sb_bench GTest::gtest_main) # sb_bench: read_npy
+# The expected host transform rounds as stages.c does: no fused multiply-adds.
+set_source_files_properties(vk_transform_tests.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+target_link_libraries(vk_tests PRIVATE sb_vulkan sb_soft sb_meshes sb_bench sb_spirv GTest::gtest_main) # sb_bench: read_npy; sb_spirv: shared.h for vk_scene.hpp
 target_compile_definitions(vk_tests PRIVATE
   SB_VECTORS_DIR="${SB_VECTORS_DIR}" SB_SCENES_DIR="${SB_SCENES_DIR}")
 # Only lavapipe: CI has no GPU, and the tests name lavapipe.
 set(sb_vk_env VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
 add_test(NAME vulkan.lavapipe COMMAND vk_tests)
+# The host transform's tests alone (no device), for the mutation list: quick to run.
+add_test(NAME vulkan.host_transform COMMAND vk_tests --gtest_filter=HostTransform.*)
+set_tests_properties(vulkan.host_transform PROPERTIES LABELS vulkan)
 add_test(NAME vulkan.lavapipe.validation COMMAND vk_tests)
 set_tests_properties(vulkan.lavapipe PROPERTIES ENVIRONMENT "${sb_vk_env}" TIMEOUT 900 LABELS vulkan)
 set_tests_properties(vulkan.lavapipe.validation PROPERTIES
