@@ -67,6 +67,10 @@ void place_image(Viewport &v, int origin) {
 Viewport make_viewport(const VkPhysicalDeviceLimits &l, int width, int height, bool guard_band) {
     double pw = guard_band ? viewport_span(width, l.maxViewportDimensions[0], l.viewportBoundsRange) : width;
     double ph = guard_band ? viewport_span(height, l.maxViewportDimensions[1], l.viewportBoundsRange) : height;
+    return viewport_of_span(width, height, pw, ph);
+}
+
+Viewport viewport_of_span(int width, int height, double pw, double ph) {
     Viewport v;
     // Vulkan maps x_w = x_ndc width/2 + x + width/2, and the same in y. Upright (SPEC §1) by
     // height = -ph, with y = H/2 + ph/2: then s = (pw/2, -ph/2) and t = (W/2, H/2).

@@ -19,6 +19,9 @@ constexpr VkShaderStageFlags kShaderStages =
 // (vk_scene.cpp), and the guard band keeps lavapipe from clipping at the image border.
 // The image at the framebuffer's origin (ox = oy = 0); place_image() may move it.
 Viewport make_viewport(const VkPhysicalDeviceLimits &l, int width, int height, bool guard_band);
+// The viewport of a pw x ph span centred on a width x height image: make_viewport()'s
+// mapping, for any span (the host transform's tests use scales that are not powers of two).
+Viewport viewport_of_span(int width, int height, double pw, double ph);
 
 // The far-corner margin (issue 17; pipelines/vulkan/README.md, "Triangles that reach far
 // past the framebuffer's origin"). Mesa 22.3's llvmpipe bins a triangle whose bounding box,

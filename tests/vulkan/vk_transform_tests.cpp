@@ -21,26 +21,14 @@
 #include <vector>
 
 #include "stages.h"
+#include "vk_pipeline.hpp"
 #include "vk_scene.hpp"
 
 namespace {
 
 using sb::vk::SceneGeometry;
 using sb::vk::Viewport;
-
-// make_viewport()'s mapping with a guard band of K = pw / W (a power of two, as lavapipe's).
-Viewport viewport(int w, int h, double pw, double ph) {
-    Viewport v;
-    v.sx = 0.5 * pw;
-    v.sy = -0.5 * ph;
-    v.tx = 0.5 * w;
-    v.ty = 0.5 * h;
-    v.x0 = v.tx - 0.5 * pw;
-    v.x1 = v.tx + 0.5 * pw;
-    v.y0 = v.ty - 0.5 * ph;
-    v.y1 = v.ty + 0.5 * ph;
-    return v;
-}
+using sb::vk::viewport_of_span;
 
 struct Mesh {
     std::vector<double> pos, nrm;
@@ -191,7 +179,7 @@ TEST(HostTransform, MatchesTheSoftStagesBitForBitOnAMillionVertices) {
     s.mesh_count = 1;
     std::vector<Mesh> meshes;
     meshes.push_back(random_mesh(rng, 1000003, false));
-    check(s, meshes, 640, 480, viewport(640, 480, 16384.0, 16384.0)); // lavapipe's guard band
+    check(s, meshes, 640, 480, viewport_of_span(640, 480, 16384.0, 16384.0)); // lavapipe's guard band
 }
 
 TEST(HostTransform, ScreenCameraTiesRoundHalfToEven) {
@@ -206,7 +194,7 @@ TEST(HostTransform, ScreenCameraTiesRoundHalfToEven) {
     s.mesh_count = 1;
     std::vector<Mesh> meshes;
     meshes.push_back(random_mesh(rng, 200001, true));
-    check(s, meshes, 1031, 517, viewport(1031, 517, 1031.0 * 8, 517.0 * 8)); // scales not powers of two
+    check(s, meshes, 1031, 517, viewport_of_span(1031, 517, 1031.0 * 8, 517.0 * 8)); // scales not powers of two
 }
 
 TEST(HostTransform, ShortMeshesTakeTheTail) {
@@ -218,7 +206,7 @@ TEST(HostTransform, ShortMeshesTakeTheTail) {
     s.mesh_count = 1;
     std::vector<Mesh> meshes;
     for (size_t n : {1, 2, 3, 4, 5, 7, 9}) meshes.push_back(random_mesh(rng, n, false));
-    check(s, meshes, 96, 96, viewport(96, 96, 96.0 * 64, 96.0 * 64)); // scales not powers of two
+    check(s, meshes, 96, 96, viewport_of_span(96, 96, 96.0 * 64, 96.0 * 64)); // scales not powers of two
 }
 
 } // namespace
