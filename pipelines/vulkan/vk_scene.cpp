@@ -183,26 +183,27 @@ bool outside_viewport_clip(const float p[4]) { return !(p[3] > 0) || std::fabs(p
 // The host transform of four vertices at a time: clip_of's and window_form's arithmetic in
 // their order, lane by lane, in GCC's vector extension (four doubles: one AVX register, or
 // two SSE2 ones in the default clone). Each lane rounds exactly as the scalar code does:
-// -ffp-contract=off covers vector code too, and v_nearbyint is nearbyint in the default
+// -ffp-contract=off covers vector code too, and SB_V_NEARBYINT is nearbyint in the default
 // rounding mode. Lanes whose vertex needs the clip form or has a clip-form copy also go
 // through clip_form, from the lane's clip coordinates.
 #pragma GCC diagnostic ignored "-Wpsabi" // the vectors never cross a non-inlined call
 using v4d = double __attribute__((vector_size(32)));
 using v4i = long long __attribute__((vector_size(32)));
 
-inline v4d v_set(double x) { return v4d{x, x, x, x}; }
-
 // Round half to even, as nearbyint in the default mode: below 2^52, |x| + 2^52 has an ulp
 // of 1, so the addition rounds |x| to an integer (ties to the even one, 2^52 being even)
 // and the subtraction is exact; the sign is put back (so -0.3 gives -0, as nearbyint does).
 // At or above 2^52, and for NaN and infinities, x is returned as it is (it is integral).
-inline v4d v_nearbyint(v4d x) {
-    const v4i sign = {INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
-    v4d big = v_set(0x1p52);
-    v4d t = (v4d)((v4i)x & ~sign);
-    v4d r = (v4d)((v4i)((t + big) - big) | ((v4i)x & sign));
-    return t < big ? r : x;
-}
+// A macro, not a function: a v4d return from a function compiled without AVX is a
+// different ABI, which clang refuses (and GCC warns of) in the default clone.
+#define SB_V_NEARBYINT(x)                                               \
+    ({                                                                  \
+        const v4i sign_ = {INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN}; \
+        const v4d big_ = {0x1p52, 0x1p52, 0x1p52, 0x1p52}, x_ = (x);    \
+        v4d t_ = (v4d)((v4i)x_ & ~sign_);                               \
+        v4d r_ = (v4d)((v4i)((t_ + big_) - big_) | ((v4i)x_ & sign_));  \
+        t_ < big_ ? r_ : x_;                                            \
+    })
 
 __attribute__((target_clones("avx2", "default"))) void transform_block(const SceneGeometry &g, const MeshTransform &t,
                                                                        const double *pos, size_t first, size_t count,
@@ -213,22 +214,19 @@ __attribute__((target_clones("avx2", "default"))) void transform_block(const Sce
         const double *p = pos + 3 * k;
         v4d p0 = {p[0], p[3], p[6], p[9]}, p1 = {p[1], p[4], p[7], p[10]}, p2 = {p[2], p[5], p[8], p[11]};
         v4d c[4];
-        for (int r = 0; r < 4; ++r)
-            c[r] = v_set(mv[r]) * p0 + v_set(mv[4 + r]) * p1 + v_set(mv[8 + r]) * p2 + v_set(mv[12 + r]) * 1.0;
+        for (int r = 0; r < 4; ++r) c[r] = mv[r] * p0 + mv[4 + r] * p1 + mv[8 + r] * p2 + mv[12 + r] * 1.0;
         v4d w0, w1, w2;
         if (g.screen) {
             w0 = c[0], w1 = c[1], w2 = c[2];
         } else {
             v4d e[4] = {c[0], c[1], c[2], c[3]};
-            for (int r = 0; r < 4; ++r)
-                c[r] =
-                    v_set(pj[r]) * e[0] + v_set(pj[4 + r]) * e[1] + v_set(pj[8 + r]) * e[2] + v_set(pj[12 + r]) * e[3];
+            for (int r = 0; r < 4; ++r) c[r] = pj[r] * e[0] + pj[4 + r] * e[1] + pj[8 + r] * e[2] + pj[12 + r] * e[3];
             v4d nx = c[0] / c[3], ny = c[1] / c[3], nz = c[2] / c[3];
             w0 = (nx + 1.0) * 0.5 * double(g.width);
             w1 = (1.0 - ny) * 0.5 * double(g.height);
             w2 = (nz + 1.0) * 0.5;
         }
-        v4d x = v_nearbyint(w0 * 256.0) / 256.0, y = v_nearbyint(w1 * 256.0) / 256.0;
+        v4d x = SB_V_NEARBYINT(w0 * 256.0) / 256.0, y = SB_V_NEARBYINT(w1 * 256.0) / 256.0;
         v4d ox = (x - v.tx) / v.sx, oy = (y - v.ty) / v.sy;
         for (int l = 0; l < 4; ++l) {
             size_t vi = first + k + size_t(l);

@@ -33,7 +33,6 @@
 namespace {
 
 constexpr uint64_t kSeed = 20261215;
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kTol = 2e-3;
 
 sb::vk::Context &context() {
