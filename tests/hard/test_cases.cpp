@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "hard_support.hpp"
 #include "runner.hpp"
@@ -59,8 +60,18 @@ TEST_P(HardCase, SoftFiniteInRange) {
     }
 }
 
-TEST_P(HardCase, EaWithin1e4OfEaDirect) {
-    if (!c_.has("ea")) GTEST_SKIP() << "no defined ea result to compare in this case";
+// Only the cases whose header defines an ea result (the rest, e.g. a degenerate or
+// near-opposite case, have none to compare) are instantiated for this check.
+class HardCaseEa : public HardCase {};
+
+std::vector<hard::Case> ea_cases() {
+    std::vector<hard::Case> out;
+    for (const hard::Case &c : hard::all_cases())
+        if (c.has("ea")) out.push_back(c);
+    return out;
+}
+
+TEST_P(HardCaseEa, EaWithin1e4OfEaDirect) {
     sb::Image a = soft(SB_INTERP_EA), d = soft(SB_INTERP_EA_DIRECT);
     ASSERT_EQ(a.covered, d.covered);
     double worst = 0, worst_n = 0;
@@ -231,5 +242,6 @@ TEST_P(HardCase, SoftVsLavapipe) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, HardCase, ::testing::ValuesIn(hard::all_cases()), name_of);
+INSTANTIATE_TEST_SUITE_P(Scenes, HardCaseEa, ::testing::ValuesIn(ea_cases()), name_of);
 
 } // namespace

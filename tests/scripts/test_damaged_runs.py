@@ -121,7 +121,7 @@ TABLE_DAMAGES: dict[str, tuple[Callable[[Path], None], str, str]] = {
 
 # Damage to what only one reader needs: (damage, gate exit, report exit, fragment, file);
 # report exit None: not run through the report (each such report is a full page, ~8 s).
-OTHER_DAMAGES: dict[str, tuple[Callable[[Path], None], int, int, str, str]] = {
+OTHER_DAMAGES: dict[str, tuple[Callable[[Path], None], int, int | None, str, str]] = {
     "meta garbage": (lambda d: (d / "meta.json").write_text("{not json"), 2, 0, "malformed JSON", "meta.json"),
     "meta binary": (lambda d: (d / "meta.json").write_bytes(b"\xff\xfe\x00\x01"), 2, None, "not UTF-8", "meta.json"),
     "meta folder": (replace_with_folder("meta.json"), 2, None, "not a regular file", "meta.json"),
@@ -185,14 +185,18 @@ def test_damaged_table_exits_2_naming_the_file(run_copy, tmp_path, fault, reader
     check_one_line(rc, err, 2, fragment, str(bad / named))
 
 
-@pytest.mark.parametrize("reader", ["gate-baseline", "gate-current", "report"])
-@pytest.mark.parametrize("fault", sorted(OTHER_DAMAGES))
+def other_damage_cases() -> list[tuple[str, str]]:
+    """(fault, reader) pairs; a report exit of None leaves that fault to the gate."""
+    readers_all = ["gate-baseline", "gate-current", "report"]
+    return [(f, r) for f in sorted(OTHER_DAMAGES) for r in readers_all
+            if (OTHER_DAMAGES[f][2] if r == "report" else OTHER_DAMAGES[f][1]) is not None]
+
+
+@pytest.mark.parametrize(("fault", "reader"), other_damage_cases())
 def test_damaged_meta_images_and_stability(run_copy, tmp_path, fault, reader):
     good, bad = run_copy("good"), run_copy("bad")
     damage, gate_rc, report_rc, fragment, named = OTHER_DAMAGES[fault]
     want = report_rc if reader == "report" else gate_rc
-    if want is None:
-        pytest.skip("covered by the gate; a full report page per damage is slow")
     damage(bad)
     module, argv = readers(good, bad, tmp_path)[reader]
     rc, out, err = call(module, argv)
