@@ -109,7 +109,7 @@ def test_cost_table_of_the_fixture(cells):
                                      "flip_mean", "coverage_mismatch_px", "reference",
                                      "ref_bias_rmse", "note"]
     got = cost[["scene", "resolution", "target_rmse", "interp", "mesh_level", "backend",
-                "ms_median"]].fillna("-").values.tolist()
+                "ms_median"]].astype(object).fillna("-").values.tolist()
     assert got == [
         ["seed-triangle", "64x64", "<= 1/255", "not judged", "-", "-", "-"],
         ["seed-triangle", "64x64", "<= 1/1000", "not judged", "-", "-", "-"],
