@@ -180,7 +180,7 @@ bool far_corner(const Viewport &vp, const std::vector<float> &form, const uint32
 
 bool outside_viewport_clip(const float p[4]) { return !(p[3] > 0) || std::fabs(p[0]) > p[3] || std::fabs(p[1]) > p[3]; }
 
-// The host transform of four vertices at a time: clip_of's and window_form's arithmetic in
+// The host transform, four vertices at a time: clip_of's and window_form's arithmetic in
 // their order, lane by lane, in GCC's vector extension (four doubles: one AVX register, or
 // two SSE2 ones in the default clone). Each lane rounds exactly as the scalar code does:
 // -ffp-contract=off covers vector code too, and SB_V_NEARBYINT is nearbyint in the default
@@ -205,13 +205,20 @@ using v4i = long long __attribute__((vector_size(32)));
         t_ < big_ ? r_ : x_;                                            \
     })
 
-__attribute__((target_clones("avx2", "default"))) void transform_block(const SceneGeometry &g, const MeshTransform &t,
-                                                                       const double *pos, size_t first, size_t count,
-                                                                       float *dst, size_t stride) {
+// Every vertex of the mesh t, four at a time; the last block's missing lanes repeat its
+// first vertex and are not stored.
+__attribute__((target_clones("avx2", "default"))) void transform_mesh(const SceneGeometry &g, const MeshTransform &t,
+                                                                      const double *pos, float *dst, size_t stride) {
     const Viewport &v = g.vp;
     const double *mv = t.mv, *pj = t.proj;
-    for (size_t k = 0; k + 4 <= count; k += 4) {
+    for (size_t k = 0; k < t.count; k += 4) {
+        size_t lanes = t.count - k < 4 ? t.count - k : 4;
         const double *p = pos + 3 * k;
+        double pad[12];
+        if (lanes < 4) {
+            for (size_t i = 0; i < 12; ++i) pad[i] = p[i < 3 * lanes ? i : i % 3];
+            p = pad;
+        }
         v4d p0 = {p[0], p[3], p[6], p[9]}, p1 = {p[1], p[4], p[7], p[10]}, p2 = {p[2], p[5], p[8], p[11]};
         v4d c[4];
         for (int r = 0; r < 4; ++r) c[r] = mv[r] * p0 + mv[4 + r] * p1 + mv[8 + r] * p2 + mv[12 + r] * 1.0;
@@ -228,8 +235,8 @@ __attribute__((target_clones("avx2", "default"))) void transform_block(const Sce
         }
         v4d x = SB_V_NEARBYINT(w0 * 256.0) / 256.0, y = SB_V_NEARBYINT(w1 * 256.0) / 256.0;
         v4d ox = (x - v.tx) / v.sx, oy = (y - v.ty) / v.sy;
-        for (int l = 0; l < 4; ++l) {
-            size_t vi = first + k + size_t(l);
+        for (size_t l = 0; l < lanes; ++l) {
+            size_t vi = t.first + k + l;
             float *o = dst + vi * stride;
             double clip[4] = {c[0][l], c[1][l], c[2][l], c[3][l]};
             if (g.window_form[vi]) {
@@ -373,16 +380,7 @@ void write_positions(const SceneGeometry &g, float *dst, size_t stride) {
             }
             continue;
         }
-        transform_block(g, t, pos, t.first, t.count, dst, stride);
-        for (size_t k = t.count & ~size_t(3); k < t.count; ++k) { // the last 0-3 vertices
-            size_t v = t.first + k;
-            double clip[4];
-            clip_of(g, t, pos + 3 * k, clip);
-            float *o = dst + v * stride;
-            if (g.window_form[v]) window_form(g, clip, o);
-            else clip_form(g, clip, o);
-            if (g.copy_slot[v] != kNone) clip_form(g, clip, dst + size_t(g.copy_slot[v]) * stride);
-        }
+        transform_mesh(g, t, pos, dst, stride);
     }
 }
 

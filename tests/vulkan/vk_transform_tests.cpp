@@ -2,15 +2,15 @@
 // for bit, what the soft path's stages give (stages.h: model-view and projection through
 // sb_transform_point, sb_perspective_divide, sb_viewport, sb_snap256), on every vertex.
 //
-// write_positions runs four vertices at a time in vector lanes (with a scalar tail), so the
+// write_positions runs four vertices at a time in vector lanes (a mesh's last block padded), so the
 // expected values here are computed one vertex at a time from stages.c, in the form the
 // position stream holds (vk_scene.cpp's file comment): the window form (X/256 - tx)/sx,
 // (Y/256 - ty)/sy, z, 1 where the vertex is in front of the near plane and within 2^15 px of
 // the image centre; else the clip form, and the clip form again in the vertex's copy slot.
 // The cases: 1,000,003 random vertices of a perspective camera (in and out of the frustum,
 // behind the eye, on the w = 0 plane, up to 1e7 units out), a screen camera's window pixels
-// with exact half-1/256 ties (nearbyint's half-to-even), and meshes of 1 to 7 vertices (the
-// tail only, and a block plus a tail). No device: the transform is host code.
+// with exact half-1/256 ties (nearbyint's half-to-even), and meshes of 1 to 9 vertices (one
+// partial block, and whole blocks before one). No device: the transform is host code.
 
 #include <gtest/gtest.h>
 
@@ -197,7 +197,7 @@ TEST(HostTransform, ScreenCameraTiesRoundHalfToEven) {
     check(s, meshes, 1031, 517, viewport_of_span(1031, 517, 1031.0 * 8, 517.0 * 8)); // scales not powers of two
 }
 
-TEST(HostTransform, ShortMeshesTakeTheTail) {
+TEST(HostTransform, ShortMeshesFillPartialBlocks) {
     std::mt19937_64 rng(3);
     sb_scene s = perspective_scene();
     sb_mesh model{};
