@@ -38,9 +38,11 @@
              meant to catch (x1.47 on a clean run), so only a [[ratio]] with max_increase
              is judged.
   absolute   only when both meta.json name the same host and cpu: per (backend, interp),
-             the geometric mean over cells of current/baseline ms_min, judged far out
-             (above 1 + max_slowdown) and significant by an exact one-sided Wilcoxon
-             signed-rank test over the cells, Holm-corrected over the groups.
+             the geometric mean over cells of current/baseline ms_min, judged far out:
+             above 1 + max_slowdown, above 1 + max_relative_slowdown over the host's shift
+             (the median cell of the backend that moved least), and significant by an
+             exact one-sided Wilcoxon signed-rank test over the cells' ratios to that
+             shift, Holm-corrected over the groups. The shift is printed as information.
   Exit 0 pass, 1 regression, 2 bad input.
 
 Bad input (exit 2) is one line on stderr naming the file and the fault. The tables are
@@ -62,7 +64,7 @@ from gate_ab import (PAIR_KEY, _tuning, cs_log_evalue, cs_pvalue, cs_half_width,
 from gate_checks import (PASS, FAIL, NOTE, SKIP, INFO, INCONCLUSIVE, IMPROVEMENT,
                          NOT_COMPARED, VERDICTS, Check, fmt, _keyed, check_cells,
                          check_accuracy, ratio_table, check_ratios, den_ms, same_machine,
-                         adjust_pvalues, check_absolute)  # noqa: F401
+                         adjust_pvalues, host_shift, check_absolute)  # noqa: F401
 from sweep_tables import (CELL_COLS, ERROR_KEY, NUMERIC_COLS, SIDES, BadInput,  # noqa: F401
                           Comparison, Run, cell_label, load_comparison, load_run, read_text)
 
@@ -91,7 +93,7 @@ def load_config(path: Path) -> dict[str, Any]:
             raise BadInput(f"{path}: ratio[{i}] lacks {', '.join(sorted(lacking))}")
     absolute = cfg.get("absolute", {})
     if absolute.get("enabled", True):
-        lacking = {"max_slowdown", "alpha"} - set(absolute)
+        lacking = {"max_slowdown", "max_relative_slowdown", "alpha"} - set(absolute)
         if lacking:
             raise BadInput(f"{path}: absolute lacks {', '.join(sorted(lacking))}")
     ab = cfg.get("ab")

@@ -197,15 +197,30 @@ def adjust_pvalues(p: list[float], method: str) -> list[float]:
     return adj
 
 
+def host_shift(lr: pd.DataFrame) -> tuple[str, float]:
+    """The host's own change of speed between two whole runs, as seen in their cells' log
+    ratios (`lr`: backend, lr): per backend the median over its cells, and of those the
+    smallest, named. Back-to-back runs of one build on a shared machine move every group
+    alike by up to x1.56 (a CI run); a fault in this project's code moves one backend or
+    some interpolants, so the backend that moved least stands for the host. A fault that
+    slows both backends alike looks like a slower host here (gate --ab, interleaved, sees
+    it)."""
+    med = lr.groupby("backend", sort=True)["lr"].median()
+    backend = str(med.idxmin())
+    return backend, float(med[backend])
+
+
 def check_absolute(base: Run, cur: Run, cfg: dict[str, Any], forced_off: bool) -> list[Check]:
     """Same machine only. Per (backend, interp): the geometric mean over its cells of
-    current/baseline ms_min, and an exact one-sided Wilcoxon signed-rank test of the
-    per-cell log ratios (p as small as 2^-cells, so Holm over the groups can fire: the old
-    per-cell Mann-Whitney on 10 frames a side could not go below 9.1e-5, 0.0128 after Holm
-    over 140 cells). A group fails when the geometric mean exceeds 1 + max_slowdown and
-    the Holm-corrected p is below alpha. Whole-run comparisons on a shared machine move a
-    group by x0.78-x1.14 back to back, so max_slowdown is far out (gate.toml); small
-    slowdowns are gate --ab's job."""
+    current/baseline ms_min, absolute and over the host's shift (host_shift), and an
+    exact one-sided Wilcoxon signed-rank test of the per-cell log ratios over the host's
+    shift (p as small as 2^-cells, so Holm over the groups can fire: the old per-cell
+    Mann-Whitney on 10 frames a side could not go below 9.1e-5, 0.0128 after Holm over 140
+    cells). A group fails when it is more than 1 + max_slowdown slower than the baseline,
+    more than 1 + max_relative_slowdown slower than the host's shift, and the
+    Holm-corrected p is below alpha. Whole runs of one build on a shared machine moved
+    groups by x0.68-x1.56 and by up to x1.65 over the host's shift (gate.toml), so both
+    limits are far out; small slowdowns are gate --ab's job."""
     from scipy.stats import wilcoxon  # only this check needs scipy
 
     if forced_off or not cfg.get("enabled", True):
@@ -218,32 +233,38 @@ def check_absolute(base: Run, cur: Run, cfg: dict[str, Any], forced_off: bool) -
     key = [c for c in CELL_COLS if c != "device"]
     ok_b = base.summary[base.summary["error"] == ""].set_index(key)
     ok_c = cur.summary[cur.summary["error"] == ""].set_index(key)
-    both = ok_b.index.intersection(ok_c.index)
+    both = pd.DataFrame(index=ok_b.index.intersection(ok_c.index)).reset_index()
+    if both.empty:
+        return [Check("absolute time", "all groups", "no cell in both runs", "-", SKIP)]
+    idx = pd.MultiIndex.from_frame(both[key])
+    both["lr"] = np.log(ok_c.loc[idx, stat].to_numpy(float) / ok_b.loc[idx, stat].to_numpy(float))
+    host_backend, h = host_shift(both)
     min_cells = int(cfg.get("min_cells", 6))
     rows, pvals = [], []
-    for (backend, interp), g in pd.DataFrame(index=both).reset_index().groupby(
-            ["backend", "interp"], sort=True):
-        idx = pd.MultiIndex.from_frame(g[key])
-        lr = np.log(ok_c.loc[idx, stat].to_numpy(float) / ok_b.loc[idx, stat].to_numpy(float))
+    for (backend, interp), g in both.groupby(["backend", "interp"], sort=True):
+        lr = g["lr"].to_numpy(float)
         if len(lr) < min_cells:
-            rows.append((f"{backend}/{interp}", None, len(lr), None))
+            rows.append((f"{backend}/{interp}", None, None, len(lr), None))
             continue
-        p = float(wilcoxon(lr, alternative="greater", method="exact").pvalue) if np.any(lr) else 1.0
-        rows.append((f"{backend}/{interp}", float(np.exp(lr.mean())), len(lr), p))
+        rel = lr - h
+        p = float(wilcoxon(rel, alternative="greater", method="exact").pvalue) if np.any(rel) else 1.0
+        rows.append((f"{backend}/{interp}", float(np.exp(lr.mean())), float(np.exp(rel.mean())),
+                     len(lr), p))
         pvals.append(p)
-    if not rows:
-        return [Check("absolute time", "all groups", "no cell in both runs", "-", SKIP)]
     method = str(cfg.get("correction", "holm"))
     padj = iter(adjust_pvalues(pvals, method)) if pvals else iter(())
     limit, alpha = 1.0 + float(cfg["max_slowdown"]), float(cfg["alpha"])
-    checks = []
-    for subject, gm, n, p in rows:
+    rel_limit = 1.0 + float(cfg["max_relative_slowdown"])
+    checks = [Check("absolute time", "host shift", f"x{math.exp(h):.3f} ({host_backend}'s "
+                    "median cell, the backend that moved least)", "the relative limit's base", INFO)]
+    for subject, gm, rel, n, p in rows:
         if gm is None:
             checks.append(Check("absolute time", subject, f"{n} cells", f">= {min_cells} cells", SKIP))
             continue
         pa = next(padj)
-        bad = gm > limit and pa < alpha
-        checks.append(Check("absolute time", subject, f"x{gm:.3f} over {n} cells, "
-                            f"p_{method}={pa:.3g}", f"x{limit:.3g} and p<{alpha:g}",
+        bad = gm > limit and rel > rel_limit and pa < alpha
+        checks.append(Check("absolute time", subject, f"x{gm:.3f} over {n} cells, x{rel:.3f} "
+                            f"over the host, p_{method}={pa:.3g}",
+                            f"x{limit:.3g}, x{rel_limit:.3g} over the host and p<{alpha:g}",
                             FAIL if bad else PASS))
     return checks

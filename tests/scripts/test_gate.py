@@ -201,8 +201,9 @@ def loose_alpha(tmp_path: Path) -> Path:
 
 
 def test_absolute_slowdown_fails_on_the_same_machine(run_copy, tmp_path):
+    """soft x2, lavapipe unchanged: x2 over the host's shift (lavapipe's), beyond x1.8."""
     a, b = run_copy("a"), run_copy("b")
-    scale_times(b, lambda row: 1.6 if row["backend"] == "soft" else 1.0)
+    scale_times(b, lambda row: 2.0 if row["backend"] == "soft" else 1.0)
     cfg = loose_alpha(tmp_path)
     r = gate_run(a, b, "--config", cfg)
     assert r.returncode == 1
@@ -222,13 +223,20 @@ def test_absolute_slowdown_fails_on_the_same_machine(run_copy, tmp_path):
 
 def test_absolute_slowdowns_inside_the_far_limit_pass(run_copy, tmp_path):
     """x1.3 everywhere is significant, but within the x1.5 that whole-run noise on a shared
-    machine reaches (x0.78-x1.14 back to back): not judged here; gate --ab finds it."""
-    a, b = run_copy("a"), run_copy("b")
-    scale_times(b, lambda row: 1.3)
-    r = gate_run(a, b, "--config", loose_alpha(tmp_path))
-    assert r.returncode == 0, fail_rows(r.stdout)
-    rows = [l for l in r.stdout.splitlines() if l.startswith("absolute time")]
-    assert len(rows) == 7 and all("x1.300 over" in l for l in rows), rows
+    machine reaches: not judged here; gate --ab finds it. x1.6 everywhere is beyond x1.5,
+    but a host that got slower (stop 24's CI: one build, x1.54-x1.56 back to back) moves
+    every group alike, so over the host's shift nothing moved; and soft x1.6 beside an
+    unchanged lavapipe is inside the x1.8 over the host that whole runs reached (x1.65)."""
+    cfg = loose_alpha(tmp_path)
+    for factor, soft, host in ((1.3, 1.3, "1.300"), (1.6, 1.6, "1.600"), (1.0, 1.6, "1.000")):
+        a, b = run_copy(f"a{soft}{factor}"), run_copy(f"b{soft}{factor}")
+        scale_times(b, lambda row: soft if row["backend"] == "soft" else factor)
+        r = gate_run(a, b, "--config", cfg)
+        assert r.returncode == 0, fail_rows(r.stdout)
+        rows = [l for l in r.stdout.splitlines() if l.startswith("absolute time")]
+        assert len(rows) == 8 and f"x{host} (" in rows[0] and rows[0].rstrip().endswith("info"), rows
+        assert all(f"x{soft:.3f} over" in l for l in rows if " soft/" in l), rows
+        assert all(l.rstrip().endswith("pass") for l in rows[1:]), rows
 
 
 def test_holm_and_bh_adjustments():

@@ -188,55 +188,115 @@ def test_ratio_stat_and_failed_cells():
 
 # ------------------------------------------------------------------ check_absolute
 
-ABS = dict(enabled=True, stat="ms_min", max_slowdown=0.5, alpha=0.05, correction="holm",
-           min_cells=6)
+ABS = dict(enabled=True, stat="ms_min", max_slowdown=0.5, max_relative_slowdown=0.8,
+           alpha=0.05, correction="holm", min_cells=6)
+LIMIT = "x1.5, x1.8 over the host and p<0.05"
 
 
-def abs_runs(factors: list[float], interp="phong", extra=()):
+def host_row(x: str, backend: str = "lavapipe") -> Check:
+    return Check("absolute time", "host shift",
+                 f"x{x} ({backend}'s median cell, the backend that moved least)",
+                 "the relative limit's base", INFO)
+
+
+def abs_runs(factors: list[float], interp="phong", extra=(), host=1.0):
+    """soft/`interp` cells slowed by `factors`, beside six lavapipe/gouraud cells slowed by
+    `host` (the reference of the relative limit when it moved less)."""
+    ref = [srow(backend="lavapipe", interp="gouraud", scene=f"r{i}") for i in range(6)]
     base = [srow(interp=interp, scene=f"s{i}", ms_min=1.0) for i in range(len(factors))]
     cur = [srow(interp=interp, scene=f"s{i}", ms_min=f) for i, f in enumerate(factors)]
-    return run(base + list(extra)), run(cur + list(extra))
+    return (run(base + ref + list(extra)),
+            run(cur + [r | {"ms_min": 2.0 * host} for r in ref] + list(extra)))
 
 
 def test_absolute_six_cells_twice_as_slow_fail():
-    """All six log ratios > 0: the exact one-sided Wilcoxon p is 2^-6 = 0.015625."""
+    """All six log ratios over the host's shift > 0: the exact one-sided Wilcoxon p is
+    2^-6 = 0.015625, 0.03125 after Holm over the two groups (the reference's p is 1)."""
     base, cur = abs_runs([2.0] * 6)
     assert gate.check_absolute(base, cur, ABS, False) == [
-        Check("absolute time", "soft/phong", "x2.000 over 6 cells, p_holm=0.0156",
-              "x1.5 and p<0.05", FAIL)]
+        host_row("1.000"),
+        Check("absolute time", "lavapipe/gouraud", "x1.000 over 6 cells, x1.000 over the host, "
+              "p_holm=1", LIMIT, PASS),
+        Check("absolute time", "soft/phong", "x2.000 over 6 cells, x2.000 over the host, "
+              "p_holm=0.0312", LIMIT, FAIL)]
 
 
-def test_absolute_needs_both_the_far_limit_and_significance():
+def test_absolute_a_slower_host_is_not_a_regression():
+    """Stop 24's CI run: one build, run back to back, every group x1.54 slower. Over the
+    host's shift nothing moved: all pass, with p 1."""
+    base, cur = abs_runs([1.6] * 6, host=1.6)
+    rows = gate.check_absolute(base, cur, ABS, False)
+    assert rows[0] == host_row("1.600")
+    assert [(r.value, r.verdict) for r in rows[1:]] == [
+        ("x1.600 over 6 cells, x1.000 over the host, p_holm=1", PASS)] * 2
+
+
+def test_absolute_host_is_the_backend_that_moved_least():
+    base, cur = abs_runs([3.0] * 6, host=1.25)
+    rows = gate.check_absolute(base, cur, ABS, False)
+    assert rows[0] == host_row("1.250")
+    assert rows[2] == Check("absolute time", "soft/phong", "x3.000 over 6 cells, x2.400 over "
+                            "the host, p_holm=0.0312", LIMIT, FAIL)
+    # The other way round: lavapipe slowed x3 and soft x1.25, so soft is the host's shift.
+    base, cur = abs_runs([1.25] * 6, host=3.0)
+    rows = gate.check_absolute(base, cur, ABS, False)
+    assert rows[0] == host_row("1.250", "soft")
+    assert rows[1] == Check("absolute time", "lavapipe/gouraud", "x3.000 over 6 cells, x2.400 "
+                            "over the host, p_holm=0.0312", LIMIT, FAIL)
+    assert rows[2].verdict == PASS
+
+
+def test_absolute_needs_the_far_limit_the_relative_limit_and_significance():
     base, cur = abs_runs([1.4] * 6)  # significant, inside x1.5
-    assert gate.check_absolute(base, cur, ABS, False)[0].verdict == PASS
+    assert gate.check_absolute(base, cur, ABS, False)[2].verdict == PASS
     base, cur = abs_runs([2.0] * 6)  # outside x1.5, not significant at 0.01
-    assert gate.check_absolute(base, cur, ABS | dict(alpha=0.01), False)[0].verdict == PASS
+    assert gate.check_absolute(base, cur, ABS | dict(alpha=0.01), False)[2].verdict == PASS
     base, cur = abs_runs([2.0] * 6)
-    assert gate.check_absolute(base, cur, ABS | dict(max_slowdown=1.0), False)[0] == Check(
-        "absolute time", "soft/phong", "x2.000 over 6 cells, p_holm=0.0156",
-        "x2 and p<0.05", PASS)
+    assert gate.check_absolute(base, cur, ABS | dict(max_slowdown=1.0), False)[2] == Check(
+        "absolute time", "soft/phong", "x2.000 over 6 cells, x2.000 over the host, "
+        "p_holm=0.0312", "x2, x1.8 over the host and p<0.05", PASS)
+    base, cur = abs_runs([2.0] * 6, host=1.25)  # x2 outside x1.5, x1.6 over the host inside x1.8
+    assert gate.check_absolute(base, cur, ABS, False)[2] == Check(
+        "absolute time", "soft/phong", "x2.000 over 6 cells, x1.600 over the host, "
+        "p_holm=0.0312", LIMIT, PASS)
+    assert gate.check_absolute(base, cur, ABS | dict(max_relative_slowdown=0.5), False)[2] == \
+        Check("absolute time", "soft/phong", "x2.000 over 6 cells, x1.600 over the host, "
+              "p_holm=0.0312", "x1.5, x1.5 over the host and p<0.05", FAIL)
 
 
 def test_absolute_unchanged_times_have_p_one_and_few_cells_skip():
     base, cur = abs_runs([1.0] * 6, extra=[srow(interp="ea", scene=f"e{i}") for i in range(5)])
     assert gate.check_absolute(base, cur, ABS | dict(correction="bh"), False) == [
+        host_row("1.000"),
+        Check("absolute time", "lavapipe/gouraud", "x1.000 over 6 cells, x1.000 over the host, "
+              "p_bh=1", LIMIT, PASS),
         Check("absolute time", "soft/ea", "5 cells", ">= 6 cells", SKIP),
-        Check("absolute time", "soft/phong", "x1.000 over 6 cells, p_bh=1", "x1.5 and p<0.05",
-              PASS)]
-    assert gate.check_absolute(base, cur, ABS | dict(min_cells=5), False)[0] == Check(
-        "absolute time", "soft/ea", "x1.000 over 5 cells, p_holm=1", "x1.5 and p<0.05", PASS)
+        Check("absolute time", "soft/phong", "x1.000 over 6 cells, x1.000 over the host, p_bh=1",
+              LIMIT, PASS)]
+    assert gate.check_absolute(base, cur, ABS | dict(min_cells=5), False)[2] == Check(
+        "absolute time", "soft/ea", "x1.000 over 5 cells, x1.000 over the host, p_holm=1",
+        LIMIT, PASS)
 
 
 def test_absolute_holm_over_groups():
-    """Two groups at p = 2^-6 each: Holm makes the smaller 2 * 0.015625 = 0.03125."""
+    """Two groups at p = 2^-6 each beside the reference (p 1): Holm makes both
+    3 * 0.015625 = 0.0469."""
     b1, c1 = abs_runs([2.0] * 6, interp="ea")
     b2, c2 = abs_runs([2.0] * 6, interp="phong")
-    base = run(list(b1.summary.to_dict("records")) + list(b2.summary.to_dict("records")))
-    cur = run(list(c1.summary.to_dict("records")) + list(c2.summary.to_dict("records")))
+    base = run(list(b1.summary.to_dict("records")) + list(b2.summary.to_dict("records"))[:6])
+    cur = run(list(c1.summary.to_dict("records")) + list(c2.summary.to_dict("records"))[:6])
     rows = gate.check_absolute(base, cur, ABS, False)
-    assert [r.value for r in rows] == ["x2.000 over 6 cells, p_holm=0.0312"] * 2
-    assert [r.verdict for r in rows] == [FAIL, FAIL]
-    assert gate.check_absolute(base, cur, ABS | dict(alpha=0.03), False)[0].verdict == PASS
+    assert [r.value for r in rows[2:]] == [
+        "x2.000 over 6 cells, x2.000 over the host, p_holm=0.0469"] * 2
+    assert [r.verdict for r in rows[2:]] == [FAIL, FAIL]
+    assert gate.check_absolute(base, cur, ABS | dict(alpha=0.04), False)[2].verdict == PASS
+
+
+def test_host_shift_is_the_smallest_backend_median():
+    lr = pd.DataFrame({"backend": ["soft"] * 3 + ["lavapipe"] * 4,
+                       "lr": [0.5, 0.1, 0.9, 0.2, 0.4, 0.3, 5.0]})
+    assert gate.host_shift(lr) == ("lavapipe", pytest.approx(0.35))
+    assert gate.host_shift(lr[lr["backend"] == "soft"]) == ("soft", pytest.approx(0.5))
 
 
 def test_absolute_skips_when_off_elsewhere_or_empty():
@@ -315,18 +375,18 @@ def test_unknown_correction_message():
 
 
 def test_absolute_defaults_and_the_device_left_out_of_the_key():
-    """A config with only max_slowdown and alpha: enabled, ms_min, Holm, 6 cells. The device
-    is not part of a cell's key (a Vulkan device may be renamed between runs)."""
+    """A config with only the two limits and alpha: enabled, ms_min, Holm, 6 cells. The
+    device is not part of a cell's key (a Vulkan device may be renamed between runs)."""
     base, cur = abs_runs([2.0] * 6)
-    cfg = dict(max_slowdown=0.5, alpha=0.05)
-    assert gate.check_absolute(base, cur, cfg, False) == [
-        Check("absolute time", "soft/phong", "x2.000 over 6 cells, p_holm=0.0156",
-              "x1.5 and p<0.05", FAIL)]
+    cfg = dict(max_slowdown=0.5, max_relative_slowdown=0.8, alpha=0.05)
+    assert gate.check_absolute(base, cur, cfg, False)[2] == Check(
+        "absolute time", "soft/phong", "x2.000 over 6 cells, x2.000 over the host, "
+        "p_holm=0.0312", LIMIT, FAIL)
     renamed = run([r | {"device": "cpu2"} for r in cur.summary.to_dict("records")])
-    assert gate.check_absolute(base, renamed, cfg, False)[0].verdict == FAIL
-    five = run(cur.summary.to_dict("records")[:5])
-    assert gate.check_absolute(base, five, cfg, False)[0].verdict == SKIP
+    assert gate.check_absolute(base, renamed, cfg, False)[2].verdict == FAIL
+    five = run(cur.summary.to_dict("records")[:5] + cur.summary.to_dict("records")[6:])
+    assert gate.check_absolute(base, five, cfg, False)[2].verdict == SKIP
     med = run([r | {"ms_median": 1.0} for r in cur.summary.to_dict("records")])
-    # ms_median 2 -> 1 where ms_min went 1 -> 2
-    assert gate.check_absolute(base, med, cfg | dict(stat="ms_median"), False)[0].value.startswith(
+    # soft's ms_median 2 -> 1 where ms_min went 1 -> 2 (lavapipe's 2 -> 1 too)
+    assert gate.check_absolute(base, med, cfg | dict(stat="ms_median"), False)[2].value.startswith(
         "x0.500 over 6 cells")

@@ -39,6 +39,7 @@ CONFIG_FAULTS = [
     ('num = "ea"\nden = "gouraud"', 'den = "gouraud"', "ratio[1] lacks num"),
     ("max_slowdown = 0.5\nalpha = 0.01\n", "", "absolute lacks alpha, max_slowdown"),
     ("max_slowdown = 0.5\n", "", "absolute lacks max_slowdown"),
+    ("max_relative_slowdown = 0.8\n", "", "absolute lacks max_relative_slowdown"),
     ("[ab]\n||[ab.instructions]", "[abx]\n||[abx.instructions]", "missing table [ab]"),
     ("alpha = 0.01            #", "alpha = 0.6 #", "ab.alpha must be a number in [1e-09, 0.5], got 0.6"),
     ("alpha = 0.01            #", "alpha = 1e-10 #", "ab.alpha must be a number in [1e-09, 0.5], got 1e-10"),
