@@ -204,7 +204,7 @@ def host_shift(lr: pd.DataFrame) -> tuple[str, float]:
     alike by up to x1.56 (a CI run); a fault in this project's code moves one backend or
     some interpolants, so the backend that moved least stands for the host. A fault that
     slows both backends alike looks like a slower host here (gate --ab, interleaved, sees
-    it)."""
+    it), as does one that slows the only backend of a one-backend run."""
     med = lr.groupby("backend", sort=True)["lr"].median()
     backend = str(med.idxmin())
     return backend, float(med[backend])
@@ -219,7 +219,7 @@ def check_absolute(base: Run, cur: Run, cfg: dict[str, Any], forced_off: bool) -
     cells). A group fails when it is more than 1 + max_slowdown slower than the baseline,
     more than 1 + max_relative_slowdown slower than the host's shift, and the
     Holm-corrected p is below alpha. Whole runs of one build on a shared machine moved
-    groups by x0.68-x1.56 and by up to x1.65 over the host's shift (gate.toml), so both
+    groups by x0.52-x1.91 and by up to x1.74 over the host's shift (gate.toml), so both
     limits are far out; small slowdowns are gate --ab's job."""
     from scipy.stats import wilcoxon  # only this check needs scipy
 
