@@ -226,7 +226,7 @@ def test_absolute_slowdowns_inside_the_far_limit_pass(run_copy, tmp_path):
     machine reaches: not judged here; gate --ab finds it. x1.6 everywhere is beyond x1.5,
     but a host that got slower (stop 24's CI: one build, x1.54-x1.56 back to back) moves
     every group alike, so over the host's shift nothing moved; and soft x1.6 beside an
-    unchanged lavapipe is inside the x1.8 over the host that whole runs reached (x1.65)."""
+    unchanged lavapipe is inside the x1.8 over the host (whole runs of one build reached x1.74)."""
     cfg = loose_alpha(tmp_path)
     for factor, soft, host in ((1.3, 1.3, "1.300"), (1.6, 1.6, "1.600"), (1.0, 1.6, "1.000")):
         a, b = run_copy(f"a{soft}{factor}"), run_copy(f"b{soft}{factor}")

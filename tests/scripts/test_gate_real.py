@@ -1,10 +1,9 @@
 """Gate self-tests on real quick sweeps (issues 7 and 11): back-to-back reruns pass (no
-false alarm) with the absolute check on, however much the host's speed moved between them
+false alarm) with the absolute check on, also when the host's speed moved between them
 (stop 24's CI: three groups of both backends x1.54-x1.56); a sweep with SB_SIMD=scalar
-(soft phong, ea, taylor and quadratic x1.9-x2.6 over the host's shift) fails it, which the
-old per-cell check could never do; soft ea timed as
-ea-direct shows in the ratios, printed as information; a 20% larger RMSE fails the
-accuracy check. The sweeps run here, once per session, with the built shadebench
+(soft phong, ea, taylor and quadratic x1.86-x2.64 over the host's shift) fails it, which
+the old per-cell check could never do; soft ea timed as ea-direct shows in the ratios,
+printed as information; a 20% larger RMSE fails the accuracy check. The sweeps run here, once per session, with the built shadebench
 (SB_SHADEBENCH, default build/shadebench); scripts/test.sh then gates the first run
 against results/baseline."""
 from __future__ import annotations
@@ -71,9 +70,9 @@ def test_scalar_kernels_fail_the_absolute_check(quick_runs, scalar_run):
     """Issue 11: with SB_SIMD=scalar soft cells are up to x2.9 slower, and the old absolute
     check passed it (its smallest Holm-corrected p was 0.0128 > alpha). Per group, over its
     cells (26 in the quick sweep), the exact Wilcoxon test fires: soft groups fail, over the
-    host's shift (lavapipe's, untouched), and lavapipe's do not, even when the host was
-    slower for this run (stop 24's CI: lavapipe/gouraud x1.508, which the absolute limit
-    alone failed)."""
+    host's shift (lavapipe's, untouched), and lavapipe's do not: a lavapipe group is never
+    far over the shift its own backend sets (stop 24's CI: lavapipe/gouraud x1.508 on a
+    slower host failed the absolute limit alone)."""
     meta = json.loads((scalar_run / "meta.json").read_text())
     assert meta["soft_simd"] == "scalar"
     r = gate(quick_runs[0], scalar_run)
