@@ -80,6 +80,9 @@ endif()
 add_subdirectory(bench)
 
 if(SB_TESTS)
+  # The tests of a minute or more set COST (their seconds in CI): `ctest -j` starts the
+  # costliest first, so that the longest (diff.lavapipe, over three minutes) does not start
+  # last and run alone while the other core idles. A fresh clone has no timing history.
   enable_testing()
   add_subdirectory(tests)
 endif()

@@ -89,6 +89,63 @@ static inline __attribute__((always_inline)) void tri_phong_setup(const tri_setu
     }
 }
 
+/* phong's packed path (issue 15; sb_phong_tri in span.h): the triangle's channels (n's three,
+ * N.L, N.H) as values at the centre of the origin pixel (the centroid's) and steps per
+ * pixel, in double, rounded once. The path is taken for triangles at most
+ * SB_PHONG_PACK_MAX_W pixels wide, whose spans leave lanes idle in the span kernel (a wider
+ * one's spans fill them, and the span kernel's vector writes beat the packed lanes' one by
+ * one), and only where it is as precise as the span path: where the normal stays long, |n| >= 1/2 on the triangle (every vertex normal within
+ * 60 degrees of their normalized sum u: n.u, a convex combination of the vertices' n_i.u,
+ * is then >= 1/2, so the project rule and the near-opposite mark never apply), and where
+ * no channel's offsets from the origin exceed 1 over the triangle's bounding box (so each
+ * lane's two multiply-adds round at most a few 1e-8, as the span path's do; a sliver whose
+ * steps are large across it takes the span path). Returns 0 where it does not hold. */
+#define SB_PHONG_PACK_MAX_W 16
+static int tri_phong_pack(const tri_setup *t, const sb_scene *sc, sb_phong_tri *p) {
+    const sb_wvert *const *v = t->v;
+    int32_t xlo = v[0]->X, xhi = v[0]->X;
+    for (int k = 1; k < 3; ++k) {
+        if (v[k]->X < xlo) xlo = v[k]->X;
+        if (v[k]->X > xhi) xhi = v[k]->X;
+    }
+    if ((int64_t)xhi - xlo > 256 * SB_PHONG_PACK_MAX_W) return 0;
+    double u[3], len = 0.0;
+    for (int q = 0; q < 3; ++q) {
+        u[q] = v[0]->nd[q] + v[1]->nd[q] + v[2]->nd[q];
+        len += u[q] * u[q];
+    }
+    len = sqrt(len);
+    if (!(len > 0.0)) return 0;
+    for (int k = 0; k < 3; ++k)
+        if (!(v[k]->nd[0] * u[0] + v[k]->nd[1] * u[1] + v[k]->nd[2] * u[2] >= 0.5 * len)) return 0;
+    p->ox = (int)floor((v[0]->X + v[1]->X + v[2]->X) / 768.0); /* the centroid's pixel */
+    p->oy = (int)floor((v[0]->Y + v[1]->Y + v[2]->Y) / 768.0);
+    double cx = p->ox + 0.5, cy = p->oy + 0.5, ax = 0.0, ay = 0.0;
+    for (int k = 0; k < 3; ++k) {
+        double ex = fabs(v[k]->X / 256.0 - cx) + 1.0, ey = fabs(v[k]->Y / 256.0 - cy) + 1.0;
+        if (ex > ax) ax = ex;
+        if (ey > ay) ay = ey;
+    }
+    for (int c = 0; c < 5; ++c) {
+        double a[3];
+        for (int k = 0; k < 3; ++k) {
+            const double *n = v[k]->nd;
+            a[k] = c < 3    ? n[c]
+                   : c == 3 ? n[0] * sc->light_eye[0] + n[1] * sc->light_eye[1] + n[2] * sc->light_eye[2]
+                            : n[0] * sc->half_eye[0] + n[1] * sc->half_eye[1] + n[2] * sc->half_eye[2];
+        }
+        double fx = t->b1x * (a[1] - a[0]) + t->b2x * (a[2] - a[0]);
+        double fy = t->b1y * (a[1] - a[0]) + t->b2y * (a[2] - a[0]);
+        if (!(fabs(fx) * ax + fabs(fy) * ay <= 1.0)) return 0;
+        p->f[c][0] = (float)lerp3(t, a[0], a[1], a[2], cx, cy);
+        p->f[c][1] = (float)fx;
+        p->f[c][2] = (float)fy;
+    }
+    p->dz = t->dz;
+    p->bits = t->flags;
+    return 1;
+}
+
 /* The row's linear normal n(k) = n0 + k dn in double, reduced to what the kernel steps:
  * N.L and N.H of n (linear in k) and |n|^2 centred at its minimum (sb_phong_span). */
 static void row_phong(const sb_raster_job *job, const tri_setup *t, const tri_phong *tph, int j, int i0, int i1,
@@ -357,8 +414,23 @@ static void raster_triangle(const sb_raster_job *job, uint32_t ti, int row_begin
     tri_poly tp;
     if (is_poly_interp(job->interp)) tri_poly_setup(&t, job->scene, job->interp, &tp);
     tri_phong tph = {{0.0, 0.0, 0.0}, 0.0, 0.0, 0.0};
-    if (job->interp == SB_INTERP_PHONG) tri_phong_setup(&t, job->scene, &tph);
+    sb_phong_tri pack;
+    sb_phong_row pack_rows[SB_ROW_BLOCK];
+    int packed = 0;
+    if (job->interp == SB_INTERP_PHONG && !(job->flags & SB_SOFT_BARE)) {
+        packed = job->phong_pack && tri_phong_pack(&t, job->scene, &pack);
+        if (!packed) tri_phong_setup(&t, job->scene, &tph);
+    }
 
+    if (packed) {
+        pack.width = W;
+        pack.depth = job->depth;
+        pack.shade = job->shade;
+        pack.normals = job->normals;
+        pack.skip = job->skip;
+        pack.rows = pack_rows;
+        pack.nrows = 0;
+    }
     int jm = (int)ceil_div((int64_t)v[1]->Y - 128, 256); /* rows below use V1->V2 */
     edge_x el, er;
     sb_ea_row batch[SB_EA_BATCH];
@@ -384,6 +456,15 @@ static void raster_triangle(const sb_raster_job *job, uint32_t ti, int row_begin
                          job->skip ? job->skip + row : NULL};
             ++stats->spans;
             stats->span_pixels += (size_t)(i1 - i0);
+            if (packed) {
+                SB_GATE_SLOW(SOFT_ALL, (i1 - i0 + 7) / 8);
+                sb_phong_row *r = &pack_rows[pack.nrows++];
+                r->j = j;
+                r->i0 = (int)i0;
+                r->i1 = (int)i1;
+                r->z0 = (float)lerp3(&t, v[0]->z, v[1]->z, v[2]->z, i0 + 0.5, j + 0.5); /* as span_out */
+                continue;
+            }
             tri_span(job, &t, &et, &tp, &tph, j, jm, (int)i0, (int)i1, &o, batch, &nbatch);
         }
         if (j >= block_end) break;
@@ -393,6 +474,7 @@ static void raster_triangle(const sb_raster_job *job, uint32_t ti, int row_begin
      * edges: each row carries its own edge data, and its values do not depend on the
      * batch it is in. */
     if (nbatch) job->kernels->ea(&job->light, batch, nbatch);
+    if (packed && pack.nrows) job->kernels->phong_tri(&job->light, &pack);
 }
 
 void sb_raster_rows(const sb_raster_job *job, int index, int count) {

@@ -46,6 +46,7 @@ void sb_soft_destroy(sb_soft *ctx) {
 void sb_soft_set_threads(sb_soft *ctx, int threads) { ctx->threads_cap = threads > 0 ? threads : 0; }
 
 void sb_soft_set_ea_cache(sb_soft *ctx, int enabled) { ctx->ea_cache_off = !enabled; }
+void sb_soft_set_phong_pack(sb_soft *ctx, int enabled) { ctx->phong_pack_off = !enabled; }
 
 int sb_soft_threads(const sb_soft *ctx) { return ctx->threads_cap > 0 ? ctx->threads_cap : cpu_count(); }
 
@@ -135,6 +136,7 @@ sb_status sb_soft_render(sb_soft *ctx, const sb_scene *scene, sb_interp interp, 
         .ea_cache = ctx->ea_cache,
         .ea_cache_count = ctx->ea_cache_off ? 0 : ctx->ea_cache_count,
         .frame_no = ctx->frame_no,
+        .phong_pack = !ctx->phong_pack_off,
     };
     sb_light_setup(scene, &job.light);
     ctx->threads = threads;

@@ -109,6 +109,9 @@ int sb_soft_ea_probe(const sb_scene *scene, sb_soft_ea_probe_kind kind, const fl
  * up for each triangle and row block, without its per-thread edge cache (raster.c), which
  * shares an edge between the two triangles that have it. The image must not change. */
 void sb_soft_set_ea_cache(sb_soft *ctx, int enabled);
+/* For tests: phong's packed path for small, well-conditioned triangles (sb_phong_tri in
+ * span.h) on (the default) or off, so that every triangle takes the span path. */
+void sb_soft_set_phong_pack(sb_soft *ctx, int enabled);
 
 /* For the stability table (issue 13): how often taylor's and quadratic's span kernels
  * restart their forward differences from the polynomial, in pixels (span.h). */

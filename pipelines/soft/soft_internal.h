@@ -108,7 +108,8 @@ struct sb_soft {
     void **ea_cache;
     int ea_cache_count;
     unsigned frame_no;
-    int ea_cache_off; /* sb_soft_set_ea_cache(ctx, 0) */
+    int ea_cache_off;   /* sb_soft_set_ea_cache(ctx, 0) */
+    int phong_pack_off; /* sb_soft_set_phong_pack(ctx, 0) */
 };
 
 /* Grows *p to hold `need` elements of `elem` bytes (capacity doubling); -1 on failure. */
@@ -145,6 +146,7 @@ typedef struct sb_raster_job {
     void *const *ea_cache;
     int ea_cache_count;
     unsigned frame_no; /* marks the cache entries of this frame */
+    int phong_pack;    /* phong's packed path allowed (raster.c) */
 } sb_raster_job;
 
 /* Rasterizes the rows that belong to thread `index` of `count` (blocks of SB_ROW_BLOCK

@@ -44,6 +44,32 @@ typedef struct sb_phong_span {
     const void *nearest_ctx;
 } sb_phong_span;
 
+/* phong on a whole triangle's rows of one block at once (issue 15): the path raster.c takes
+ * for a triangle whose interpolated normal stays long (|n| >= 1/2 on it) and whose linear
+ * functions change by at most 1 over its bounding box (tri_phong_pack, raster.c). On a real
+ * mesh at 1024^2 most spans are 2 pixels wide, 4 rows a triangle, and one call a span left
+ * 6 of 8 lanes idle and paid the call, the row's setup in double and the writes' masks
+ * each time; this kernel packs the triangle's pixels, row after row, 8 to a chunk.
+ * f[c] holds n's three channels, N.L and N.H (c = 0 .. 4), each as the value at the centre
+ * of the origin pixel (ox, oy) and the steps per pixel in x and in y: at pixel (i, j) the
+ * channel is f[c][0] + (i - ox) f[c][1] + (j - oy) f[c][2] (both offsets exact in float).
+ * Depth is the span path's bit for bit: z0 + k dz at pixel i0 + k of each row. The
+ * buffers are the frame's, pixel (i, j) at j width + i. */
+typedef struct sb_phong_row {
+    int j, i0, i1;
+    float z0;
+} sb_phong_row;
+typedef struct sb_phong_tri {
+    float f[5][3];
+    float dz;
+    int ox, oy, width;
+    uint8_t bits;
+    float *depth, *shade, *normals; /* normals: 3 per pixel, or NULL */
+    uint8_t *skip;                  /* or NULL */
+    const sb_phong_row *rows;
+    int nrows;
+} sb_phong_tri;
+
 /* Four floats in one SSE register: the GCC/Clang vector extension, which the C path needs
  * (as it needs __builtin_cpu_supports for its dispatch); there is no plain-C fallback. */
 typedef float sb_v4f __attribute__((vector_size(16)));
@@ -97,6 +123,8 @@ typedef struct sb_span_kernels {
     void (*bare)(const sb_span_out *o);
     void (*gouraud)(const sb_span_out *o, const sb_gouraud_span *g);
     void (*phong)(const sb_light_f *lt, const sb_span_out *o, const sb_phong_span *p);
+    /* phong_tri: phong on the rows of one triangle (sb_phong_tri). */
+    void (*phong_tri)(const sb_light_f *lt, const sb_phong_tri *p);
     /* ea: shade(slerp(a, b, s)), s = (x - xl)/(xr - xl) at pixel centres (SPEC §3), for
      * 1 <= count <= SB_EA_BATCH spans; each span's result does not depend on the others. */
     void (*ea)(const sb_light_f *lt, const sb_ea_row *rows, int count);

@@ -40,5 +40,5 @@ static void k_pow(const float *x, float s, float *out, int n, int form) {
     }
 }
 
-const sb_span_kernels SB_KERNELS = {SB_KERNEL_NAME, k_bare,   k_gouraud,   k_phong,
+const sb_span_kernels SB_KERNELS = {SB_KERNEL_NAME, k_bare,   k_gouraud,   k_phong, k_phong_tri,
                                     k_ea_rows,      k_taylor, k_quadratic, k_pow};

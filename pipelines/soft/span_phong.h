@@ -60,3 +60,107 @@ static void k_phong(const sb_light_f *lt, const sb_span_out *o, const sb_phong_s
     else if (lt->use_kd && lt->use_ks) phong_loop(lt, o, ps, 1, 1, 0);
     else phong_loop(lt, o, ps, 0, 0, 0);
 }
+
+/* ------------------------------------------------ a triangle's rows at once (issue 15) */
+
+/* The lanes of the packed pixels: x and y offsets from the origin pixel, the index k in
+ * the row's span and the row's depth z0 (one array each), and the pixel's index. */
+#define SB_PHONG_PACK 64
+typedef struct phong_pack {
+    float dx[SB_PHONG_PACK + 8], dy[SB_PHONG_PACK + 8], k[SB_PHONG_PACK + 8], z0[SB_PHONG_PACK + 8];
+    int32_t at[SB_PHONG_PACK + 8];
+} phong_pack;
+
+static inline vf chan_at(const float f[3], vf dx, vf dy) {
+    return vfma(dy, vset1(f[2]), vfma(dx, vset1(f[1]), vset1(f[0])));
+}
+
+/* Shades lanes [0, count) of the pack and writes them, 8 at a time. The lanes are distinct
+ * pixels of one triangle, so no two of a chunk meet in the depth test. */
+static inline __attribute__((always_inline)) void phong_pack_run(const sb_light_f *lt, const sb_phong_tri *p,
+                                                                 const phong_pack *pk, int count, const int kd,
+                                                                 const int ks, const int slow) {
+    shade_c sc = shade_setup(lt);
+    vf dz = vset1(p->dz);
+    for (int c = 0; c < count; c += 8) {
+        vf dx = vload(pk->dx + c), dy = vload(pk->dy + c);
+        vf z = vfma(vload(pk->k + c), dz, vload(pk->z0 + c)); /* the span path's depth */
+        vf n0 = chan_at(p->f[0], dx, dy), n1 = chan_at(p->f[1], dx, dy), n2 = chan_at(p->f[2], dx, dy);
+        vf len2 = vfma(n2, n2, vfma(n1, n1, vmul(n0, n0))); /* >= 1/4: tri_phong_pack */
+        vf inv = vrsqrt(len2);
+        vf nl = kd ? vmul(chan_at(p->f[3], dx, dy), inv) : len2;
+        vf nh = ks ? vmul(chan_at(p->f[4], dx, dy), inv) : len2;
+        vf sh = shade_v(&sc, nl, nh, kd, ks);
+        float zz[8], ss[8], nn[3][8];
+        vstore(zz, z);
+        vstore(ss, sh);
+        int near = 0;
+        if (slow) {
+            vstore(nn[0], vmul(n0, inv));
+            vstore(nn[1], vmul(n1, inv));
+            vstore(nn[2], vmul(n2, inv));
+            near = vbits(vlt(len2, vset1(1e-6f)));
+        }
+        int m = count - c < 8 ? count - c : 8;
+        for (int l = 0; l < m; ++l) {
+            int32_t i = pk->at[c + l];
+            float old = p->depth[i];
+            if (zz[l] < old) {
+                if (slow && p->skip) {
+                    uint8_t b = (uint8_t)(p->bits | ((near >> l) & 1 ? SB_SKIP_NEAR_OPPOSITE : 0));
+                    if (old < 1.0f && old - zz[l] < SB_DEPTH_TIE) b |= SB_SKIP_DEPTH_TIE;
+                    p->skip[i] = b;
+                }
+                p->depth[i] = zz[l];
+                p->shade[i] = ss[l];
+                if (slow && p->normals)
+                    for (int q = 0; q < 3; ++q) p->normals[3 * (size_t)i + q] = nn[q][l];
+            } else if (slow && p->skip && zz[l] - old < SB_DEPTH_TIE) {
+                p->skip[i] |= SB_SKIP_DEPTH_TIE;
+            }
+        }
+    }
+}
+
+/* Packs the rows' pixels (a row's chunk of 8 is stored whole, and the next row's pixels
+ * overwrite its lanes past the span's end) and runs each full pack. */
+static inline __attribute__((always_inline)) void phong_tri_loop(const sb_light_f *lt, const sb_phong_tri *p,
+                                                                 const int kd, const int ks, const int slow) {
+    phong_pack pk;
+    int count = 0;
+    vf iota = viota();
+    for (int r = 0; r < p->nrows; ++r) {
+        const sb_phong_row *row = &p->rows[r];
+        vf dy = vset1((float)(row->j - p->oy)), z0 = vset1(row->z0);
+        int32_t base = row->j * p->width;
+        for (int i = row->i0; i < row->i1; i += 8) {
+            SB_GATE_SLOW(SOFT_PHONG, 1); /* gate-power builds only: the span path's units */
+            int len = row->i1 - i < 8 ? row->i1 - i : 8;
+            vstore(pk.dx + count, vadd(iota, vset1((float)(i - p->ox))));
+            vstore(pk.dy + count, dy);
+            vstore(pk.k + count, vadd(iota, vset1((float)(i - row->i0))));
+            vstore(pk.z0 + count, z0);
+            for (int l = 0; l < 8; ++l) pk.at[count + l] = base + i + l;
+            count += len;
+            if (count >= SB_PHONG_PACK) {
+                int full = count & ~7;
+                phong_pack_run(lt, p, &pk, full, kd, ks, slow);
+                count -= full; /* at most 7 lanes carry over */
+                memmove(pk.dx, pk.dx + full, sizeof(float) * (size_t)count);
+                memmove(pk.dy, pk.dy + full, sizeof(float) * (size_t)count);
+                memmove(pk.k, pk.k + full, sizeof(float) * (size_t)count);
+                memmove(pk.z0, pk.z0 + full, sizeof(float) * (size_t)count);
+                memmove(pk.at, pk.at + full, sizeof(int32_t) * (size_t)count);
+            }
+        }
+    }
+    if (count) phong_pack_run(lt, p, &pk, count, kd, ks, slow);
+}
+
+static void k_phong_tri(const sb_light_f *lt, const sb_phong_tri *p) {
+    if (p->skip || p->normals) phong_tri_loop(lt, p, lt->use_kd, lt->use_ks, 1);
+    else if (lt->use_kd && !lt->use_ks) phong_tri_loop(lt, p, 1, 0, 0);
+    else if (!lt->use_kd && lt->use_ks) phong_tri_loop(lt, p, 0, 1, 0);
+    else if (lt->use_kd && lt->use_ks) phong_tri_loop(lt, p, 1, 1, 0);
+    else phong_tri_loop(lt, p, 0, 0, 0);
+}

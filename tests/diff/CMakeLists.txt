@@ -13,14 +13,14 @@ if(SB_SANITIZE)
 else()
   set(sb_diff_env "")
 endif()
-gtest_discover_tests(sb_diff_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "${sb_diff_env}")
+gtest_discover_tests(sb_diff_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 COST 60 ENVIRONMENT "${sb_diff_env}")
 # The portable span kernels too, on a quarter of the cases (2^19 triangles, 1,250 scenes):
 # the model, the generator and the setup in double are the ones the AVX2 run checks; what
 # differs is the kernels, and the range bins the test requires hold thousands of drawn
 # cases each at this count (README.md).
 add_test(NAME diff.scalar_kernels COMMAND sb_diff_tests)
 set_tests_properties(diff.scalar_kernels PROPERTIES TIMEOUT 600
-  ENVIRONMENT "SB_SIMD=scalar;SB_DIFF_TRIANGLES=524288;SB_DIFF_SOFT_SCENES=1250")
+  ENVIRONMENT "SB_SIMD=scalar;SB_DIFF_TRIANGLES=524288;SB_DIFF_SOFT_SCENES=1250" COST 20)
 
 # The same model against lavapipe (issue 17), at the cross-backend tolerance: 300 random
 # scenes of the seven categories and 300 random triangles, about two minutes on the 2-core
@@ -33,10 +33,10 @@ if(TARGET sb_vulkan)
   set(sb_lvp VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json)
   add_test(NAME diff.lavapipe COMMAND sb_diff_vk_tests)
   set_tests_properties(diff.lavapipe PROPERTIES TIMEOUT 900 LABELS vulkan
-    ENVIRONMENT "${sb_lvp};SB_DIFF_SCENES=300;SB_DIFF_VK_TRIANGLES=300")
+    ENVIRONMENT "${sb_lvp};SB_DIFF_SCENES=300;SB_DIFF_VK_TRIANGLES=300" COST 220)
   add_test(NAME diff.lavapipe.validation COMMAND sb_diff_vk_tests)
   set_tests_properties(diff.lavapipe.validation PROPERTIES TIMEOUT 900 LABELS vulkan
-    ENVIRONMENT "${sb_lvp};SB_VK_VALIDATION=1;SB_DIFF_SCENES=35;SB_DIFF_VK_TRIANGLES=30")
+    ENVIRONMENT "${sb_lvp};SB_VK_VALIDATION=1;SB_DIFF_SCENES=35;SB_DIFF_VK_TRIANGLES=30" COST 20)
 endif()
 
 # The project's test vectors for taylor and quadratic (issue 13) come from the model:

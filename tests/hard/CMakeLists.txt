@@ -17,5 +17,5 @@ gtest_discover_tests(sb_hard_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json" TIMEOUT 600)
 # The whole suite once more on the portable span kernels (soft picks AVX2 when it can).
 add_test(NAME hard.scalar_kernels COMMAND sb_hard_tests)
-set_tests_properties(hard.scalar_kernels PROPERTIES TIMEOUT 900 ENVIRONMENT
+set_tests_properties(hard.scalar_kernels PROPERTIES TIMEOUT 900 COST 50 ENVIRONMENT
   "SB_SIMD=scalar;VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json")

@@ -2,6 +2,7 @@
 // on long spans, the dispatch, and the image's independence of the thread count.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -240,5 +241,66 @@ TEST(Threads, FlagsDoNotChangeTheShade) {
         std::vector<float> plain = render_raw(sc, ip, 256, 256, 2, 0);
         std::vector<float> flagged = render_raw(sc, ip, 256, 256, 2, SB_SOFT_SKIP | SB_SOFT_NORMALS);
         EXPECT_EQ(std::memcmp(plain.data(), flagged.data(), 2 * 256 * 256 * sizeof(float)), 0) << sb_interp_name(ip);
+    }
+}
+
+TEST(PhongPack, AgreesWithTheSpanPathAndTheDoubleReference) {
+    // phong's packed path (issue 15; raster.c tri_phong_pack, span_phong.h k_phong_tri) shades
+    // a small triangle's rows 8 pixels at a time from its channels' planes; the span path sets
+    // each row up in double. Both approximate phong-f64 in float. The packed path must give
+    // the span path's coverage, depth and skip mask bit for bit, shades within the span
+    // path's own error of phong-f64 (times 2, plus 2e-7 absolute), normals within 1e-6, and
+    // it must have run: more than 2% of the shades differ in their bits (where both paths
+    // round alike they agree; at level 6, 46% differ). Level 6 at 640 px has triangles of
+    // 1-3 px, level 5 at 1031 px of about 60 (rows of up to 16 px, packs of more than 64
+    // lanes); shininess 100 amplifies N.H's roundings 100x.
+    struct Case {
+        int level, w;
+        double shininess;
+    };
+    for (Case c : {Case{6, 640, 32.0}, Case{5, 1031, 100.0}, Case{6, 640, 100.0}}) {
+        std::string toml = sphere_toml(c.level, 0.6) + "";
+        toml.insert(toml.find("[[mesh]]"), "shininess = " + std::to_string(c.shininess) + "\n");
+        sb::Scene sc = sbt::scene_from_text(toml, c.w, c.w);
+        size_t n = size_t(c.w) * c.w;
+        for (int t : {1, 2}) {
+            std::vector<float> img[3]; // span path, packed path, phong-f64
+            for (int k = 0; k < 3; ++k) {
+                sb_soft *ctx = sb_soft_create();
+                sb_soft_set_threads(ctx, t);
+                sb_soft_set_phong_pack(ctx, k == 1);
+                ASSERT_EQ(sb_soft_render(ctx, &sc.desc, k == 2 ? SB_INTERP_PHONG_F64 : SB_INTERP_PHONG, c.w, c.w,
+                                         SB_SOFT_SKIP | SB_SOFT_NORMALS),
+                          SB_OK);
+                sb_soft_frame f;
+                sb_soft_get_frame(ctx, &f);
+                img[k].assign(f.shade, f.shade + n);
+                img[k].insert(img[k].end(), f.depth, f.depth + n);
+                img[k].insert(img[k].end(), f.normals, f.normals + 3 * n);
+                for (size_t i = 0; i < n; ++i) img[k].push_back(f.skip[i]);
+                sb_soft_destroy(ctx);
+            }
+            std::string what = "level " + std::to_string(c.level) + " shininess " + std::to_string(c.shininess) +
+                               " threads " + std::to_string(t);
+            EXPECT_EQ(std::memcmp(img[0].data() + n, img[1].data() + n, n * sizeof(float)), 0) << "depth, " << what;
+            EXPECT_EQ(std::memcmp(img[0].data() + 5 * n, img[1].data() + 5 * n, n * sizeof(float)), 0)
+                << "skip mask, " << what;
+            double err_span = 0, err_pack = 0, dn = 0;
+            size_t differ = 0, covered = 0;
+            for (size_t i = 0; i < n; ++i) {
+                if (!(img[0][n + i] < 1.0f)) continue;
+                ++covered;
+                differ += std::memcmp(&img[0][i], &img[1][i], sizeof(float)) != 0;
+                err_span = std::max(err_span, std::fabs(double(img[0][i]) - img[2][i]));
+                err_pack = std::max(err_pack, std::fabs(double(img[1][i]) - img[2][i]));
+                for (int q = 0; q < 3; ++q)
+                    dn = std::max(dn, std::fabs(double(img[0][2 * n + 3 * i + q]) - img[1][2 * n + 3 * i + q]));
+            }
+            std::printf("  %s: %zu px, %zu differ; max |shade - phong-f64| span %.3g, packed %.3g; normals %.3g\n",
+                        what.c_str(), covered, differ, err_span, err_pack, dn);
+            EXPECT_GT(differ, covered / 50) << "the packed path did not run, " << what;
+            EXPECT_LE(err_pack, 2.0 * err_span + 2e-7) << what;
+            EXPECT_LE(dn, 1e-6) << what;
+        }
     }
 }

@@ -22,9 +22,9 @@ add_test(NAME vulkan.lavapipe COMMAND vk_tests)
 add_test(NAME vulkan.host_transform COMMAND vk_tests --gtest_filter=HostTransform.*)
 set_tests_properties(vulkan.host_transform PROPERTIES LABELS vulkan)
 add_test(NAME vulkan.lavapipe.validation COMMAND vk_tests)
-set_tests_properties(vulkan.lavapipe PROPERTIES ENVIRONMENT "${sb_vk_env}" TIMEOUT 900 LABELS vulkan)
+set_tests_properties(vulkan.lavapipe PROPERTIES ENVIRONMENT "${sb_vk_env}" TIMEOUT 900 LABELS vulkan COST 70)
 set_tests_properties(vulkan.lavapipe.validation PROPERTIES
-  ENVIRONMENT "${sb_vk_env};SB_VK_VALIDATION=1" TIMEOUT 1800 LABELS vulkan)
+  ENVIRONMENT "${sb_vk_env};SB_VK_VALIDATION=1" TIMEOUT 1800 LABELS vulkan COST 80)
 
 # Timestamp ticks to ms with periods other than lavapipe's (no device).
 add_executable(vk_timestamp_tests vk_timestamp_tests.cpp)
