@@ -304,3 +304,63 @@ TEST(PhongPack, AgreesWithTheSpanPathAndTheDoubleReference) {
         }
     }
 }
+
+namespace {
+// The shade of one frame of a one-triangle screen-space scene, with phong's packed path on
+// or off.
+std::vector<float> phong_triangle(const std::string &verts, const std::string &normals, double nz_light, bool pack) {
+    const int W = 24, H = 24;
+    const std::string text = "cull = \"none\"\n[camera]\nkind = \"screen\"\n[light]\ndirection = [0.2, 0.1, " +
+                             std::to_string(nz_light) +
+                             "]\n[material]\nkd = 0.7\nks = 0.5\nshininess = 20.0\n[[mesh]]\nvertices = " + verts +
+                             "\nnormals = " + normals + "\ntriangles = [[0,1,2]]\n";
+    sb::Scene sc = sbt::scene_from_text(text, W, H);
+    sb_soft *ctx = sb_soft_create();
+    sb_soft_set_threads(ctx, 1);
+    sb_soft_set_phong_pack(ctx, pack);
+    EXPECT_EQ(sb_soft_render(ctx, &sc.desc, SB_INTERP_PHONG, W, H, 0), SB_OK);
+    sb_soft_frame f;
+    sb_soft_get_frame(ctx, &f);
+    std::vector<float> out(f.shade, f.shade + size_t(W) * H);
+    sb_soft_destroy(ctx);
+    return out;
+}
+size_t bits_differ(const std::vector<float> &a, const std::vector<float> &b) {
+    size_t d = 0;
+    for (size_t i = 0; i < a.size(); ++i) d += std::memcmp(&a[i], &b[i], sizeof(float)) != 0;
+    return d;
+}
+} // namespace
+
+TEST(PhongPack, TakesOnlyTheTrianglesItShadesAsWell) {
+    // Which path a triangle takes shows in the bits: where it takes the span path, the image
+    // is the same with the packed path off. A triangle 12 px wide whose three normals lean
+    // 0.52 rad from z at 120 degrees from each other (n_z = 0.6 at every vertex) changes each
+    // channel by less than 1 over its box: the packed path takes it (the control: the bits
+    // differ). With n_z = 0.48 the vertex normals lie more than 60 degrees from their sum, so
+    // |n| could fall below 1/2: the span path takes it, though the channels' bound (0.99)
+    // still holds. A sliver 16 px long and under 1/10 px thick whose normals turn 68 degrees
+    // across it has channel steps of tens per px: the span path takes it (the packed path,
+    // made to take it, shades its three pixels up to 1e-6 off the span path's).
+    const std::string tri = "[[16.5,10.5,0.5],[4.5,3.5,0.5],[4.5,17.5,0.5]]";
+    auto leaning = [](double nz) {
+        double r = std::sqrt(1.0 - nz * nz);
+        char b[200];
+        std::snprintf(b, sizeof b, "[[%.9f,0,%.9f],[%.9f,%.9f,%.9f],[%.9f,%.9f,%.9f]]", r, nz, -0.5 * r,
+                      0.8660254038 * r, nz, -0.5 * r, -0.8660254038 * r, nz);
+        return std::string(b);
+    };
+    EXPECT_GT(bits_differ(phong_triangle(tri, leaning(0.6), 1.0, true), phong_triangle(tri, leaning(0.6), 1.0, false)),
+              0u)
+        << "the control: this triangle must take the packed path";
+    EXPECT_EQ(
+        bits_differ(phong_triangle(tri, leaning(0.48), 1.0, true), phong_triangle(tri, leaning(0.48), 1.0, false)), 0u)
+        << "vertex normals more than 60 degrees from their sum took the packed path";
+    const std::string sliver = "[[0.5,10.49,0.5],[16.5,18.49,0.5],[8.3,14.41,0.5]]";
+    const std::string turn = "[[-0.3,0.6,1.0],[-0.2,0.5,1.0],[0.3,-0.6,1.0]]";
+    std::vector<float> on = phong_triangle(sliver, turn, 1.0, true), off = phong_triangle(sliver, turn, 1.0, false);
+    size_t covered = 0;
+    for (float s : off) covered += s != 0.0f;
+    EXPECT_GE(covered, 3u) << "the sliver covers pixel centres";
+    EXPECT_EQ(bits_differ(on, off), 0u) << "a sliver with steep channels took the packed path";
+}
