@@ -154,7 +154,16 @@ static inline __attribute__((always_inline)) void phong_tri_loop(const sb_light_
             }
         }
     }
-    if (count) phong_pack_run(lt, p, &pk, count, kd, ks, slow);
+    if (count) {
+        /* The last chunk's lanes past count: the origin's values, so that every lane it
+         * computes is defined (none of them is written). */
+        vf zero = vset1(0.0f);
+        vstore(pk.dx + count, zero);
+        vstore(pk.dy + count, zero);
+        vstore(pk.k + count, zero);
+        vstore(pk.z0 + count, zero);
+        phong_pack_run(lt, p, &pk, count, kd, ks, slow);
+    }
 }
 
 static void k_phong_tri(const sb_light_f *lt, const sb_phong_tri *p) {
