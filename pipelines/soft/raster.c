@@ -419,17 +419,17 @@ static void raster_triangle(const sb_raster_job *job, uint32_t ti, int row_begin
     int packed = 0;
     if (job->interp == SB_INTERP_PHONG && !(job->flags & SB_SOFT_BARE)) {
         packed = job->phong_pack && tri_phong_pack(&t, job->scene, &pack);
-        if (!packed) tri_phong_setup(&t, job->scene, &tph);
-    }
-
-    if (packed) {
-        pack.width = W;
-        pack.depth = job->depth;
-        pack.shade = job->shade;
-        pack.normals = job->normals;
-        pack.skip = job->skip;
-        pack.rows = pack_rows;
-        pack.nrows = 0;
+        if (!packed) {
+            tri_phong_setup(&t, job->scene, &tph);
+        } else {
+            pack.width = W;
+            pack.depth = job->depth;
+            pack.shade = job->shade;
+            pack.normals = job->normals;
+            pack.skip = job->skip;
+            pack.rows = pack_rows;
+            pack.nrows = 0;
+        }
     }
     int jm = (int)ceil_div((int64_t)v[1]->Y - 128, 256); /* rows below use V1->V2 */
     edge_x el, er;

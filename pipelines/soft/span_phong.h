@@ -94,31 +94,15 @@ static inline __attribute__((always_inline)) void phong_pack_run(const sb_light_
         float zz[8], ss[8], nn[3][8];
         vstore(zz, z);
         vstore(ss, sh);
-        int near = 0;
-        if (slow) {
+        if (slow) { /* |n| >= 1/2: no lane gets SB_SKIP_NEAR_OPPOSITE */
             vstore(nn[0], vmul(n0, inv));
             vstore(nn[1], vmul(n1, inv));
             vstore(nn[2], vmul(n2, inv));
-            near = vbits(vlt(len2, vset1(1e-6f)));
         }
         int m = count - c < 8 ? count - c : 8;
-        for (int l = 0; l < m; ++l) {
-            int32_t i = pk->at[c + l];
-            float old = p->depth[i];
-            if (zz[l] < old) {
-                if (slow && p->skip) {
-                    uint8_t b = (uint8_t)(p->bits | ((near >> l) & 1 ? SB_SKIP_NEAR_OPPOSITE : 0));
-                    if (old < 1.0f && old - zz[l] < SB_DEPTH_TIE) b |= SB_SKIP_DEPTH_TIE;
-                    p->skip[i] = b;
-                }
-                p->depth[i] = zz[l];
-                p->shade[i] = ss[l];
-                if (slow && p->normals)
-                    for (int q = 0; q < 3; ++q) p->normals[3 * (size_t)i + q] = nn[q][l];
-            } else if (slow && p->skip && zz[l] - old < SB_DEPTH_TIE) {
-                p->skip[i] |= SB_SKIP_DEPTH_TIE;
-            }
-        }
+        for (int l = 0; l < m; ++l)
+            put_pixel(p->depth, p->shade, slow ? p->normals : NULL, slow ? p->skip : NULL, p->bits,
+                      (size_t)pk->at[c + l], zz[l], ss[l], nn, l);
     }
 }
 

@@ -16,6 +16,28 @@ static inline void put_fast(const sb_span_out *o, int p, int n, vf z, vf sh) {
     vmaskstore(o->shade + p, m, sh);
 }
 
+/* Depth test LESS and write of pixel i of the buffers: depth and shade, and where they are
+ * kept (not NULL) the skip bits (bits, plus SB_SKIP_DEPTH_TIE on a near tie, won or lost)
+ * and lane l of the normals nn. put_slow's lanes and the packed phong kernel's pixels
+ * (span_phong.h) go through it. */
+static inline __attribute__((always_inline)) void put_pixel(float *depth, float *shade, float *normals, uint8_t *skip,
+                                                            uint8_t bits, size_t i, float z, float s,
+                                                            const float (*nn)[8], int l) {
+    float old = depth[i];
+    if (z < old) {
+        if (skip) {
+            if (old < 1.0f && old - z < SB_DEPTH_TIE) bits |= SB_SKIP_DEPTH_TIE;
+            skip[i] = bits;
+        }
+        depth[i] = z;
+        shade[i] = s;
+        if (normals && nn)
+            for (int q = 0; q < 3; ++q) normals[3 * i + q] = nn[q][l];
+    } else if (skip && z - old < SB_DEPTH_TIE) {
+        skip[i] |= SB_SKIP_DEPTH_TIE;
+    }
+}
+
 /* The same with the skip mask and normals (not the timed path): near_bits are the
  * lanes that also get SB_SKIP_NEAR_OPPOSITE. */
 static void put_slow(const sb_span_out *o, int p, int n, vf z, vf sh, const vf *nrm, int near_bits) {
@@ -24,23 +46,10 @@ static void put_slow(const sb_span_out *o, int p, int n, vf z, vf sh, const vf *
     vstore(ss, sh);
     if (nrm)
         for (int q = 0; q < 3; ++q) vstore(nn[q], nrm[q]);
-    for (int l = 0; l < n && l < 8; ++l) {
-        int i = p + l;
-        float old = o->depth[i];
-        if (zz[l] < old) {
-            if (o->skip) {
-                uint8_t b = (uint8_t)(o->bits | ((near_bits >> l) & 1 ? SB_SKIP_NEAR_OPPOSITE : 0));
-                if (old < 1.0f && old - zz[l] < SB_DEPTH_TIE) b |= SB_SKIP_DEPTH_TIE;
-                o->skip[i] = b;
-            }
-            o->depth[i] = zz[l];
-            o->shade[i] = ss[l];
-            if (o->normals && nrm)
-                for (int q = 0; q < 3; ++q) o->normals[3 * (size_t)i + q] = nn[q][l];
-        } else if (o->skip && zz[l] - old < SB_DEPTH_TIE) {
-            o->skip[i] |= SB_SKIP_DEPTH_TIE;
-        }
-    }
+    for (int l = 0; l < n && l < 8; ++l)
+        put_pixel(o->depth, o->shade, o->normals, o->skip,
+                  (uint8_t)(o->bits | ((near_bits >> l) & 1 ? SB_SKIP_NEAR_OPPOSITE : 0)), (size_t)(p + l), zz[l],
+                  ss[l], nrm ? nn : NULL, l);
 }
 
 /* SPEC §2 per lane; the terms whose coefficient is 0 are compiled out (kd, ks are
