@@ -1,5 +1,6 @@
 /* The triangles of a frame by row block (SB_ROW_BLOCK rows), in file order, so that each
  * thread draws a block's triangles while the block's rows are in its cache (raster.c). */
+#include <stdlib.h>
 #include <string.h>
 
 #include "soft_internal.h"
@@ -20,9 +21,14 @@ static inline int tri_rows(const sb_soft *ctx, const sb_tri *t, int *j0, int *j1
     return a < b;
 }
 
+static int ascending(const void *a, const void *b) {
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return x < y ? -1 : x > y;
+}
+
 /* Buckets the triangles by the row blocks they overlap, in file order (a counting sort
  * into buffers reused across frames; the first pass keeps each triangle's block range in
- * bucket_range). */
+ * bucket_range), then orders the blocks longest bucket first. */
 int sb_bucket_triangles(sb_soft *ctx) {
     size_t blocks = (size_t)(ctx->height + SB_ROW_BLOCK - 1) / SB_ROW_BLOCK;
     if (sb_grow((void **)&ctx->bucket_start, &ctx->bucket_start_cap, blocks + 2, sizeof(uint32_t)) ||
@@ -51,5 +57,14 @@ int sb_bucket_triangles(sb_soft *ctx) {
         uint32_t b0 = range[i] >> 16, nb = range[i] & 0xFFFFu;
         for (uint32_t b = b0; b < b0 + nb; ++b) out[start[b + 1]++] = (uint32_t)i;
     }
+    /* The schedule: keys (UINT32_MAX - bucket length, block) ascending are the blocks
+     * longest first, equal ones top first. */
+    if (sb_grow((void **)&ctx->block_order, &ctx->block_order_cap, blocks, sizeof(uint32_t)) ||
+        sb_grow((void **)&ctx->block_key, &ctx->block_key_cap, blocks, sizeof(uint64_t)))
+        return -1;
+    uint64_t *key = ctx->block_key;
+    for (size_t b = 0; b < blocks; ++b) key[b] = (uint64_t)(UINT32_MAX - (start[b + 1] - start[b])) << 32 | b;
+    qsort(key, blocks, sizeof *key, ascending);
+    for (size_t b = 0; b < blocks; ++b) ctx->block_order[b] = (uint32_t)key[b];
     return 0;
 }

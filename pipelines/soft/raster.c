@@ -2,9 +2,9 @@
  * row the span set up in double for the interpolant's kernel (span.h) or, for the double
  * references, handed to ref.c.
  *
- * Work is split into blocks of SB_ROW_BLOCK rows dealt round-robin to the threads.
- * Everything a row computes depends only on the triangle and the row, never on
- * which rows a thread visited before, so the image is bit-identical for every
+ * Work is split into blocks of SB_ROW_BLOCK rows that the threads take one at a time
+ * (sb_raster_rows). Everything a row computes depends only on the triangle and the row,
+ * never on which rows a thread visited before, so the image is bit-identical for every
  * thread count: the EA edge recurrences restart from anchors at fixed rows (ea_edge.h). */
 #include <math.h>
 #include <string.h>
@@ -99,16 +99,12 @@ static inline __attribute__((always_inline)) void tri_phong_setup(const tri_setu
  * is then >= 1/2, so the project rule and the near-opposite mark never apply), and where
  * no channel's offsets from the origin exceed 1 over the triangle's bounding box (so each
  * lane's two multiply-adds round at most a few 1e-8, as the span path's do; a sliver whose
- * steps are large across it takes the span path). Returns 0 where it does not hold. */
+ * steps are large across it takes the span path). width256 is the triangle's width in 1/256
+ * px. Returns 0 where it does not hold. */
 #define SB_PHONG_PACK_MAX_W 16
-static int tri_phong_pack(const tri_setup *t, const sb_scene *sc, sb_phong_tri *p) {
+static int tri_phong_pack(const tri_setup *t, int64_t width256, const sb_scene *sc, sb_phong_tri *p) {
     const sb_wvert *const *v = t->v;
-    int32_t xlo = v[0]->X, xhi = v[0]->X;
-    for (int k = 1; k < 3; ++k) {
-        if (v[k]->X < xlo) xlo = v[k]->X;
-        if (v[k]->X > xhi) xhi = v[k]->X;
-    }
-    if ((int64_t)xhi - xlo > 256 * SB_PHONG_PACK_MAX_W) return 0;
+    if (width256 > 256 * SB_PHONG_PACK_MAX_W) return 0;
     double u[3], len = 0.0;
     for (int q = 0; q < 3; ++q) {
         u[q] = v[0]->nd[q] + v[1]->nd[q] + v[2]->nd[q];
@@ -292,14 +288,18 @@ static inline __attribute__((always_inline)) void row_ea(const tri_setup *t, ea_
 
 /* ------------------------------------------------------------ the triangle */
 
+/* Twice the signed area of the triangle sorted by y: > 0 when V1 is right of the long edge
+ * (y down), so the short edges are the right ones. */
+static inline int64_t area2_sorted(const sb_wvert *const v[3]) {
+    return ((int64_t)v[1]->X - v[0]->X) * ((int64_t)v[2]->Y - v[0]->Y) -
+           ((int64_t)v[2]->X - v[0]->X) * ((int64_t)v[1]->Y - v[0]->Y);
+}
+
 /* The triangle's barycentric planes in window units, from its snapped vertices sorted by
  * y (SPEC §1: everything after snapping comes from the snapped positions). */
 static inline __attribute__((always_inline)) void tri_planes(tri_setup *t, const sb_wvert *const v[3], uint32_t flags) {
     memcpy(t->v, v, sizeof t->v);
     t->flags = (uint8_t)flags;
-    int64_t area2 = ((int64_t)v[1]->X - v[0]->X) * ((int64_t)v[2]->Y - v[0]->Y) -
-                    ((int64_t)v[2]->X - v[0]->X) * ((int64_t)v[1]->Y - v[0]->Y);
-    t->right_short = area2 > 0; /* V1 right of the long edge (y down) */
     t->x0 = v[0]->X / 256.0;
     t->y0 = v[0]->Y / 256.0;
     double x1 = v[1]->X / 256.0 - t->x0, y1 = v[1]->Y / 256.0 - t->y0;
@@ -380,9 +380,21 @@ static inline __attribute__((always_inline)) void tri_span(const sb_raster_job *
     }
 }
 
-/* Draws the triangle on rows [row_begin, row_end) (one row block). */
+/* A thread's EA spans not yet drawn: up to SB_EA_BATCH rows, of one triangle or of
+ * several, in the order they were queued (the kernel draws them in that order, so a later
+ * triangle's pixel still loses a depth tie to an earlier one's). Each row carries its own
+ * edge data, and its values do not depend on the batch it is in (span_ea.h). A triangle
+ * of a 256² bunny has one or two spans, so batching by triangle left the batch setup's
+ * lanes mostly idle. */
+typedef struct ea_queue {
+    sb_ea_row rows[SB_EA_BATCH];
+    int n;
+} ea_queue;
+
+/* Draws the triangle on rows [row_begin, row_end) (one row block); its EA spans are
+ * queued in q. */
 static void raster_triangle(const sb_raster_job *job, uint32_t ti, int row_begin, int row_end, ea_cache_entry *cache,
-                            sb_thread_stats *stats) {
+                            ea_queue *q, sb_thread_stats *stats) {
     const sb_tri *tri = &job->tris[ti];
     const sb_wvert *v[3] = {&job->verts[tri->v[0]], &job->verts[tri->v[1]], &job->verts[tri->v[2]]};
     /* Sort by y, top first (ties keep their order; SPEC §3 does not depend on it). */
@@ -401,47 +413,36 @@ static void raster_triangle(const sb_raster_job *job, uint32_t ti, int row_begin
         v[0] = v[1];
         v[1] = s;
     }
-    int W = job->width;
     int64_t jb = ceil_div((int64_t)v[0]->Y - 128, 256), je = ceil_div((int64_t)v[2]->Y - 128, 256);
     if (jb < row_begin) jb = row_begin;
     if (je > row_end) je = row_end;
     if (jb >= je) return;
-    tri_setup t;
-    tri_planes(&t, v, tri->flags);
-    ea_tri et = {NULL, NULL, NULL};
-    ea_edge et_local[3];
-    if (job->interp == SB_INTERP_EA || job->interp == SB_INTERP_EA_DIRECT) tri_ea_edges(job, v, cache, &et, et_local);
-    tri_poly tp;
-    if (is_poly_interp(job->interp)) tri_poly_setup(&t, job->scene, job->interp, &tp);
-    tri_phong tph = {{0.0, 0.0, 0.0}, 0.0, 0.0, 0.0};
-    sb_phong_tri pack;
-    sb_phong_row pack_rows[SB_ROW_BLOCK];
-    int packed = 0;
-    if (job->interp == SB_INTERP_PHONG && !(job->flags & SB_SOFT_BARE)) {
-        packed = job->phong_pack && tri_phong_pack(&t, job->scene, &pack);
-        if (!packed) {
-            tri_phong_setup(&t, job->scene, &tph);
-        } else {
-            pack.width = W;
-            pack.depth = job->depth;
-            pack.shade = job->shade;
-            pack.normals = job->normals;
-            pack.skip = job->skip;
-            pack.rows = pack_rows;
-            pack.nrows = 0;
-        }
+    int W = job->width;
+    /* The block's covered spans first: coverage needs only the snapped vertices, and at
+     * low resolution about half the triangles of a real mesh cover no pixel centre (the
+     * bunny at 256²), so nothing else is set up for those. The columns first: no pixel
+     * centre i + 1/2 in [x_min, x_max) means no span (as tri_rows in bucket.c for rows). */
+    int32_t xlo = v[0]->X, xhi = v[0]->X;
+    for (int k = 1; k < 3; ++k) {
+        if (v[k]->X < xlo) xlo = v[k]->X;
+        if (v[k]->X > xhi) xhi = v[k]->X;
     }
+    int64_t c0 = ((int64_t)xlo - 128 + 255) >> 8, c1 = ((int64_t)xhi - 128 + 255) >> 8; /* ceil((X - 128)/256) */
+    if (c0 < 0) c0 = 0;
+    if (c1 > W) c1 = W;
+    if (c0 >= c1) return;
     int jm = (int)ceil_div((int64_t)v[1]->Y - 128, 256); /* rows below use V1->V2 */
+    int right_short = area2_sorted(v) > 0;
+    sb_phong_row rows[SB_ROW_BLOCK]; /* the spans j, [i0, i1); z0 is the packed path's */
+    int nrows = 0;
     edge_x el, er;
-    sb_ea_row batch[SB_EA_BATCH];
-    int nbatch = 0;
     int j = (int)jb, block_end = (int)je;
     /* Within a block, walk the two edges incrementally; re-init at V1's row. */
     int seg_end = (j < jm && jm < block_end) ? jm : block_end;
     for (;;) {
         const sb_wvert *sa = j < jm ? v[0] : v[1], *sb = j < jm ? v[1] : v[2];
-        const sb_wvert *la = t.right_short ? v[0] : sa, *lb = t.right_short ? v[2] : sb;
-        const sb_wvert *ra = t.right_short ? sa : v[0], *rb = t.right_short ? sb : v[2];
+        const sb_wvert *la = right_short ? v[0] : sa, *lb = right_short ? v[2] : sb;
+        const sb_wvert *ra = right_short ? sa : v[0], *rb = right_short ? sb : v[2];
         edge_x_init(&el, la, lb, j);
         edge_x_init(&er, ra, rb, j);
         for (; j < seg_end; ++j) {
@@ -451,33 +452,56 @@ static void raster_triangle(const sb_raster_job *job, uint32_t ti, int row_begin
             if (i0 < 0) i0 = 0;
             if (i1 > W) i1 = W;
             if (i0 >= i1) continue;
-            size_t row = (size_t)j * W;
-            row_out o = {job->shade + row, job->depth + row, job->normals ? job->normals + 3 * row : NULL,
-                         job->skip ? job->skip + row : NULL};
-            ++stats->spans;
-            stats->span_pixels += (size_t)(i1 - i0);
-            if (packed) {
-                SB_GATE_SLOW(SOFT_ALL, (i1 - i0 + 7) / 8);
-                sb_phong_row *r = &pack_rows[pack.nrows++];
-                r->j = j;
-                r->i0 = (int)i0;
-                r->i1 = (int)i1;
-                r->z0 = (float)lerp3(&t, v[0]->z, v[1]->z, v[2]->z, i0 + 0.5, j + 0.5); /* as span_out */
-                continue;
-            }
-            tri_span(job, &t, &et, &tp, &tph, j, jm, (int)i0, (int)i1, &o, batch, &nbatch);
+            rows[nrows].j = j;
+            rows[nrows].i0 = (int)i0;
+            rows[nrows++].i1 = (int)i1;
         }
         if (j >= block_end) break;
         seg_end = block_end;
     }
-    /* The triangle's last EA spans in the block. A batch may hold rows of both short
-     * edges: each row carries its own edge data, and its values do not depend on the
-     * batch it is in. */
-    if (nbatch) job->kernels->ea(&job->light, batch, nbatch);
-    if (packed && pack.nrows) job->kernels->phong_tri(&job->light, &pack);
+    if (!nrows) return;
+    tri_setup t;
+    tri_planes(&t, v, tri->flags);
+    ea_tri et = {NULL, NULL, NULL};
+    ea_edge et_local[3];
+    if (job->interp == SB_INTERP_EA || job->interp == SB_INTERP_EA_DIRECT) tri_ea_edges(job, v, cache, &et, et_local);
+    tri_poly tp;
+    if (is_poly_interp(job->interp)) tri_poly_setup(&t, job->scene, job->interp, &tp);
+    tri_phong tph = {{0.0, 0.0, 0.0}, 0.0, 0.0, 0.0};
+    sb_phong_tri pack;
+    int packed = 0;
+    if (job->interp == SB_INTERP_PHONG && !(job->flags & SB_SOFT_BARE)) {
+        packed = job->phong_pack && tri_phong_pack(&t, (int64_t)xhi - xlo, job->scene, &pack);
+        if (!packed) tri_phong_setup(&t, job->scene, &tph);
+    }
+    for (int r = 0; r < nrows; ++r) {
+        int rj = rows[r].j, i0 = rows[r].i0, i1 = rows[r].i1;
+        ++stats->spans;
+        stats->span_pixels += (size_t)(i1 - i0);
+        if (packed) {
+            SB_GATE_SLOW(SOFT_ALL, (i1 - i0 + 7) / 8);
+            rows[r].z0 = (float)lerp3(&t, v[0]->z, v[1]->z, v[2]->z, i0 + 0.5, rj + 0.5); /* as span_out */
+            continue;
+        }
+        size_t row = (size_t)rj * W;
+        row_out o = {job->shade + row, job->depth + row, job->normals ? job->normals + 3 * row : NULL,
+                     job->skip ? job->skip + row : NULL};
+        tri_span(job, &t, &et, &tp, &tph, rj, jm, i0, i1, &o, q->rows, &q->n);
+    }
+    if (packed) {
+        pack.width = W;
+        pack.depth = job->depth;
+        pack.shade = job->shade;
+        pack.normals = job->normals;
+        pack.skip = job->skip;
+        pack.rows = rows;
+        pack.nrows = nrows;
+        job->kernels->phong_tri(&job->light, &pack);
+    }
 }
 
 void sb_raster_rows(const sb_raster_job *job, int index, int count) {
+    (void)count;
     int W = job->width, H = job->height;
     sb_thread_stats *stats = &job->stats[index];
     stats->spans = stats->span_pixels = 0;
@@ -485,13 +509,19 @@ void sb_raster_rows(const sb_raster_job *job, int index, int count) {
         (job->interp == SB_INTERP_EA || job->interp == SB_INTERP_EA_DIRECT) && index < job->ea_cache_count
             ? job->ea_cache[index]
             : NULL;
-    for (int jb = index * SB_ROW_BLOCK; jb < H; jb += count * SB_ROW_BLOCK) {
-        int rows = H - jb < SB_ROW_BLOCK ? H - jb : SB_ROW_BLOCK;
+    ea_queue q;
+    q.n = 0;
+    for (;;) {
+        int k = __atomic_fetch_add(job->next_block, 1, __ATOMIC_RELAXED);
+        if (k >= job->block_count) break;
+        uint32_t b = job->block_order[k];
+        int jb = (int)b * SB_ROW_BLOCK, rows = H - jb < SB_ROW_BLOCK ? H - jb : SB_ROW_BLOCK;
         size_t first = (size_t)jb * W, n = (size_t)rows * W;
         for (size_t i = 0; i < n; ++i) job->depth[first + i] = 1.0f;
         if (job->skip) memset(job->skip + first, 0, n);
-        size_t b = (size_t)(jb / SB_ROW_BLOCK);
-        for (uint32_t k = job->bucket_start[b]; k < job->bucket_start[b + 1]; ++k)
-            raster_triangle(job, job->bucket_tris[k], jb, jb + rows, cache, stats);
+        for (uint32_t t = job->bucket_start[b]; t < job->bucket_start[b + 1]; ++t)
+            raster_triangle(job, job->bucket_tris[t], jb, jb + rows, cache, &q, stats);
+        if (q.n) job->kernels->ea(&job->light, q.rows, q.n); /* the block's last EA spans */
+        q.n = 0;
     }
 }

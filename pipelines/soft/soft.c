@@ -38,6 +38,8 @@ void sb_soft_destroy(sb_soft *ctx) {
     free(ctx->bucket_start);
     free(ctx->bucket_tris);
     free(ctx->bucket_range);
+    free(ctx->block_order);
+    free(ctx->block_key);
     for (int i = 0; i < ctx->ea_cache_count; ++i) free(ctx->ea_cache[i]);
     free(ctx->ea_cache);
     free(ctx);
@@ -117,11 +119,15 @@ sb_status sb_soft_render(sb_soft *ctx, const sb_scene *scene, sb_interp interp, 
         for (int i = 0; i < ctx->ea_cache_count; ++i) memset(ctx->ea_cache[i], 0, sb_raster_ea_cache_bytes());
         ctx->frame_no = 1;
     }
+    int next_block = 0;
     sb_raster_job job = {
         .tris = ctx->tris,
         .verts = ctx->verts,
         .bucket_start = ctx->bucket_start,
         .bucket_tris = ctx->bucket_tris,
+        .block_order = ctx->block_order,
+        .block_count = (height + SB_ROW_BLOCK - 1) / SB_ROW_BLOCK,
+        .next_block = &next_block,
         .width = width,
         .height = height,
         .shade = ctx->shade,

@@ -102,6 +102,10 @@ struct sb_soft {
      * bucket_start[b + 1]) (rebuilt each frame into the same buffers). */
     uint32_t *bucket_start, *bucket_tris, *bucket_range;
     size_t bucket_start_cap, bucket_cap, bucket_range_cap;
+    /* The blocks in the order the threads take them: most triangles first (bucket.c). */
+    uint32_t *block_order;
+    uint64_t *block_key; /* its sort keys */
+    size_t block_order_cap, block_key_cap;
     /* Per thread: the EA edges of recently drawn triangles by vertex pair, shared by the
      * two triangles of an edge and carried from block to block (raster.c; SB_EA_CACHE
      * entries each, made once). */
@@ -120,7 +124,8 @@ int sb_grow(void **p, size_t *cap, size_t need, size_t elem);
  * triangles are set up in file order on the calling thread. -1: out of memory, -2: a
  * singular model-view. */
 int sb_geometry(sb_soft *ctx, const sb_scene *scene, sb_interp interp, int width, int height, int threads);
-/* Buckets ctx->tris by the SB_ROW_BLOCK-row blocks they overlap (bucket.c); -1 on failure. */
+/* Buckets ctx->tris by the SB_ROW_BLOCK-row blocks they overlap, and orders the blocks
+ * for the threads, the longest bucket first (bucket.c); -1 on failure. */
 int sb_bucket_triangles(sb_soft *ctx);
 
 /* The rasterizer's job for one frame (raster.c): what it reads and writes, and nothing
@@ -131,6 +136,13 @@ typedef struct sb_raster_job {
     const sb_tri *tris;
     const sb_wvert *verts;
     const uint32_t *bucket_start, *bucket_tris;
+    /* The threads take blocks block_order[0], [1], ... as they finish the one before
+     * (*next_block counts them out), so that a frame whose triangles crowd into a few
+     * blocks keeps both threads busy; longest bucket first, so that what is left at the
+     * end is short. Nothing a row computes depends on its thread (sb_raster_rows). */
+    const uint32_t *block_order;
+    int block_count;
+    int *next_block;
     /* the image, W x H; normals and skip are NULL unless the flags ask for them */
     int width, height;
     float *shade, *depth, *normals;
@@ -149,8 +161,8 @@ typedef struct sb_raster_job {
     int phong_pack;    /* phong's packed path allowed (raster.c) */
 } sb_raster_job;
 
-/* Rasterizes the rows that belong to thread `index` of `count` (blocks of SB_ROW_BLOCK
- * rows, interleaved), block by block: a block's rows are cleared, then every triangle
+/* Thread `index` of `count` rasterizes blocks of SB_ROW_BLOCK rows as it takes them
+ * (job->block_order), block by block: a block's rows are cleared, then every triangle
  * over the block is drawn on them, in file order, while they are in the cache. */
 #ifndef SB_ROW_BLOCK
 #define SB_ROW_BLOCK 32

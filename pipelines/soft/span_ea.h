@@ -159,66 +159,61 @@ static __attribute__((noinline)) void ea_long(const sb_light_f *lt, const sb_ea_
 
 /* The timed path of a batch (no skip mask or normals, theta <= pi - 1e-3), one tight loop
  * kept out of line: inlined into k_ea_rows, the rows' constants were spilled and reloaded
- * (about 100 instructions per span). Returns the rows it left to the general path. */
-#define SB_EA_SHORT(name, kd, ks)                                                                                   \
-    static __attribute__((noinline)) unsigned name(const sb_light_f *lt, const sb_ea_row *rows, const ea_batch *bt, \
-                                                   int count) {                                                     \
-        unsigned rest = 0;                                                                                          \
-        for (int r = 0; r < count; ++r) {                                                                           \
-            const sb_ea_row *R = &rows[r];                                                                          \
-            float th = bt->theta[r];                                                                                \
-            if (SB_SLOW(&R->o) || !(th <= (float)SB_THETA_DEFINED)) {                                               \
-                rest |= 1u << r;                                                                                    \
-            } else if (R->o.i1 - R->o.i0 <= SB_EA_SPAN_ANCHOR * SB_EA_SPAN_RENEW && th >= SB_LERP_THETA_SPAN_F32) { \
-                ea_pixels(lt, &R->o, R, bt, r, kd, ks, 0, 0, 0);                                                    \
-            } else {                                                                                                \
-                ea_long(lt, R, bt, r, kd, ks);                                                                      \
-            }                                                                                                       \
-        }                                                                                                           \
-        return rest;                                                                                                \
+ * (about 100 instructions per span). Draws rows r, r + 1, ... and returns the first it
+ * leaves to the general path (or count). */
+#define SB_EA_SHORT(name, kd, ks)                                                                                     \
+    static __attribute__((noinline)) int name(const sb_light_f *lt, const sb_ea_row *rows, const ea_batch *bt, int r, \
+                                              int count) {                                                            \
+        for (; r < count; ++r) {                                                                                      \
+            const sb_ea_row *R = &rows[r];                                                                            \
+            float th = bt->theta[r];                                                                                  \
+            if (SB_SLOW(&R->o) || !(th <= (float)SB_THETA_DEFINED)) {                                                 \
+                return r;                                                                                             \
+            } else if (R->o.i1 - R->o.i0 <= SB_EA_SPAN_ANCHOR * SB_EA_SPAN_RENEW && th >= SB_LERP_THETA_SPAN_F32) {   \
+                ea_pixels(lt, &R->o, R, bt, r, kd, ks, 0, 0, 0);                                                      \
+            } else {                                                                                                  \
+                ea_long(lt, R, bt, r, kd, ks);                                                                        \
+            }                                                                                                         \
+        }                                                                                                             \
+        return count;                                                                                                 \
     }
 SB_EA_SHORT(ea_short_00, 0, 0)
 SB_EA_SHORT(ea_short_10, 1, 0)
 SB_EA_SHORT(ea_short_01, 0, 1)
 SB_EA_SHORT(ea_short_11, 1, 1)
 
-/* The rows the timed path leaves (skip mask or normals, beyond pi - 1e-3), out of line so
+/* A row the timed path leaves (skip mask or normals, beyond pi - 1e-3), out of line so
  * that the batch setup keeps its registers. */
-static __attribute__((noinline)) void ea_rest(const sb_light_f *lt, const sb_ea_row *rows, const ea_batch *bt,
-                                              unsigned rest) {
+static __attribute__((noinline)) void ea_rest(const sb_light_f *lt, const sb_ea_row *rows, const ea_batch *bt, int r) {
     const float *f_theta = bt->theta, *f_P0 = bt->P0, *f_P1 = bt->P1;
     const double *inv_w = bt->inv_w;
     int kd = lt->use_kd, ks = lt->use_ks;
-    for (int r = 0; rest; ++r) {
-        if (!((rest >> r) & 1u)) continue;
-        rest &= ~(1u << r);
-        const sb_ea_row *R = &rows[r];
-        float th = f_theta[r];
-        sb_span_out o = R->o;
-        if (th > (float)SB_THETA_SKIP) o.bits |= SB_SKIP_NEAR_OPPOSITE;
-        if (th > (float)SB_THETA_DEFINED) {
-            /* Project rule beyond pi - 1e-3: the nearest endpoint, a for s < 1/2. */
-            float shl = sb_shade_terms(lt, f_P0[r], f_P1[r]);
-            float shr = sb_shade_terms(lt, R->b[0] * lt->l[0] + R->b[1] * lt->l[1] + R->b[2] * lt->l[2],
-                                       R->b[0] * lt->h[0] + R->b[1] * lt->h[1] + R->b[2] * lt->h[2]);
-            for (int i = o.i0; i < o.i1; i += 8) {
-                float sh[8], zz[8], nn[3][8];
-                int m = o.i1 - i < 8 ? o.i1 - i : 8;
-                for (int l = 0; l < 8; ++l) {
-                    int left = (i + l + 0.5 - R->xl) * inv_w[r] < 0.5;
-                    sh[l] = left ? shl : shr;
-                    zz[l] = o.z0 + (float)(i + l - o.i0) * o.dz;
-                    for (int q = 0; q < 3; ++q) nn[q][l] = left ? R->a[q] : R->b[q];
-                }
-                vf nrm[3] = {vload(nn[0]), vload(nn[1]), vload(nn[2])};
-                put_slow(&o, i, m, vload(zz), vload(sh), nrm, 0);
+    const sb_ea_row *R = &rows[r];
+    float th = f_theta[r];
+    sb_span_out o = R->o;
+    if (th > (float)SB_THETA_SKIP) o.bits |= SB_SKIP_NEAR_OPPOSITE;
+    if (th > (float)SB_THETA_DEFINED) {
+        /* Project rule beyond pi - 1e-3: the nearest endpoint, a for s < 1/2. */
+        float shl = sb_shade_terms(lt, f_P0[r], f_P1[r]);
+        float shr = sb_shade_terms(lt, R->b[0] * lt->l[0] + R->b[1] * lt->l[1] + R->b[2] * lt->l[2],
+                                   R->b[0] * lt->h[0] + R->b[1] * lt->h[1] + R->b[2] * lt->h[2]);
+        for (int i = o.i0; i < o.i1; i += 8) {
+            float sh[8], zz[8], nn[3][8];
+            int m = o.i1 - i < 8 ? o.i1 - i : 8;
+            for (int l = 0; l < 8; ++l) {
+                int left = (i + l + 0.5 - R->xl) * inv_w[r] < 0.5;
+                sh[l] = left ? shl : shr;
+                zz[l] = o.z0 + (float)(i + l - o.i0) * o.dz;
+                for (int q = 0; q < 3; ++q) nn[q][l] = left ? R->a[q] : R->b[q];
             }
-            continue;
+            vf nrm[3] = {vload(nn[0]), vload(nn[1]), vload(nn[2])};
+            put_slow(&o, i, m, vload(zz), vload(sh), nrm, 0);
         }
-        if (!SB_SLOW(&o)) ea_long(lt, R, bt, r, kd, ks); /* theta is NaN: no skip bits to add */
-        else if (th < SB_LERP_THETA_SPAN_F32) ea_pixels(lt, &o, R, bt, r, kd, ks, 1, 1, 1);
-        else ea_pixels(lt, &o, R, bt, r, kd, ks, 1, 0, 1);
+        return;
     }
+    if (!SB_SLOW(&o)) ea_long(lt, R, bt, r, kd, ks); /* theta is NaN: no skip bits to add */
+    else if (th < SB_LERP_THETA_SPAN_F32) ea_pixels(lt, &o, R, bt, r, kd, ks, 1, 1, 1);
+    else ea_pixels(lt, &o, R, bt, r, kd, ks, 1, 0, 1);
 }
 
 /* Up to 8 spans (rows) at once: the per-span setup runs with one row per lane, so its
@@ -318,10 +313,12 @@ static void k_ea_rows(const sb_light_f *lt, const sb_ea_row *rows, int count) {
     vstore(f_c64, c64);
     vstore(f_s64, s64);
     int kd = lt->use_kd, ks = lt->use_ks;
-    unsigned (*short_fn)(const sb_light_f *, const sb_ea_row *, const ea_batch *, int) =
+    int (*short_fn)(const sb_light_f *, const sb_ea_row *, const ea_batch *, int, int) =
         kd ? (ks ? ea_short_11 : ea_short_10) : (ks ? ea_short_01 : ea_short_00);
-    /* The timed path first, in a tight loop; the rest (skip mask or normals, beyond
-     * pi - 1e-3) after it. Rows are different image rows, so the order is free. */
-    unsigned rest = short_fn(lt, rows, &bt, count);
-    if (rest) ea_rest(lt, rows, &bt, rest);
+    /* The rows in their order (rows of several triangles may share an image row, and the
+     * depth test resolves ties by that order): runs of the timed path in its tight loop,
+     * and between them a row of the general path (skip mask or normals, beyond
+     * pi - 1e-3). */
+    for (int r = short_fn(lt, rows, &bt, 0, count); r < count; r = short_fn(lt, rows, &bt, r + 1, count))
+        ea_rest(lt, rows, &bt, r);
 }

@@ -12,7 +12,6 @@
 
 typedef struct tri_setup {
     const sb_wvert *v[3];      /* sorted by y, top first */
-    int right_short;           /* the short edges are on the right */
     double x0, y0;             /* V0 in window units */
     double b1x, b1y, b2x, b2y; /* barycentric planes: b_i = b_ix (x - x0) + b_iy (y - y0) */
     float dz, ds;              /* depth and vertex shade per pixel in x, for every row's span */

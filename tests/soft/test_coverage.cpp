@@ -155,3 +155,56 @@ TEST(Coverage, BackFacesAreCulledAndMirroringFlipsTheWinding) {
     std::string mirrored = cw + "transform = { scale = [-1, 1, 1], translate = [14, 0, 0] }\n";
     EXPECT_GT(count(sbt::render(sbt::scene_from_text(mirrored, 16, 16), SB_INTERP_PHONG, 16, 16)), 0u);
 }
+
+TEST(Coverage, SmallTrianglesAndSliversCoverExactlyTheirPixelCentres) {
+    // Random triangles of 0.1-4 px, each in its own 5x5-px cell so none overlap, and half of
+    // them slivers narrower than a pixel: most cover no pixel centre or one column of them,
+    // which the rasterizer sorts out before any setup (raster.c). Each pixel against the
+    // independent test of its cell's triangle, for the interpolants whose paths differ
+    // (gouraud's, phong's packed and span paths, ea's batches), on image edges too.
+    const int cell = 5, n = 14, w = cell * n - 3, h = cell * n - 2; // the last cells cut by the image edge
+    std::vector<std::array<P, 3>> tris;
+    uint64_t seed = 0x5EEDC0FFEEULL;
+    auto rnd = [&seed] {
+        seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+        return double(seed >> 11) / double(1ULL << 53);
+    };
+    for (int cy = 0; cy < n; ++cy)
+        for (int cx = 0; cx < n; ++cx) {
+            double x0 = cx * cell + 0.5 + 3.0 * rnd(), y0 = cy * cell + 0.5 + 3.0 * rnd();
+            double size = 0.1 + 3.9 * rnd() * rnd();
+            bool sliver = rnd() < 0.5;
+            double wx = sliver ? 0.05 + 0.9 * rnd() : size;
+            std::array<P, 3> t = {P{x0, y0}, P{x0 + wx * rnd(), y0 + size}, P{x0 + wx, y0 + size * rnd()}};
+            for (auto &p : t) { // inside the cell's 4.5 px
+                p.x = std::min(p.x, cx * cell + 4.5);
+                p.y = std::min(p.y, cy * cell + 4.5);
+            }
+            tris.push_back(t);
+        }
+    int none = 0, one_column = 0;
+    for (auto &t : tris) {
+        int lo = 1 << 30, hi = -1, any = 0;
+        for (int j = 0; j < h; ++j)
+            for (int i = 0; i < w; ++i)
+                if (covers(t[0], t[1], t[2], i, j)) {
+                    lo = std::min(lo, i);
+                    hi = std::max(hi, i);
+                    any = 1;
+                }
+        none += !any;
+        one_column += any && lo == hi;
+    }
+    EXPECT_GT(none, 20);
+    EXPECT_GT(one_column, 20);
+    sb::Scene s = sbt::scene_from_text(screen_scene(tris), w, h);
+    for (sb_interp ip : {SB_INTERP_GOURAUD, SB_INTERP_PHONG, SB_INTERP_EA}) {
+        sb::Image img = sbt::render(s, ip, w, h);
+        for (int j = 0; j < h; ++j)
+            for (int i = 0; i < w; ++i) {
+                const auto &t = tris[size_t(j / cell) * n + size_t(i / cell)];
+                ASSERT_EQ(bool(img.covered[size_t(j) * w + i]), covers(t[0], t[1], t[2], i, j))
+                    << "interp " << ip << ", pixel " << i << "," << j;
+            }
+    }
+}

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "kernel_support.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -163,6 +164,46 @@ TEST(EaRule, TheCPathAgreesWithTheDoubleReferenceAcrossItsThresholds) {
         // SPEC §3's 1e-4 and with no step at either threshold
         EXPECT_LE(kernel, 1e-6) << "float32 kernel, theta " << th;
         EXPECT_LE(edge, 1e-14) << "double edge recurrence, theta " << th;
+    }
+}
+
+} // namespace
+
+namespace {
+
+// EA's spans wait in a queue of SB_EA_BATCH rows that spans of several triangles share
+// (raster.c), and its kernel draws a row beyond pi - 1e-3 by the general path, not the timed
+// loop. A row of a later triangle on the same image row must still be drawn after it: the
+// depth test LESS gives equal depths to the earlier triangle (SPEC §1).
+TEST(EaRule, QueuedSpansKeepTheirDrawingOrderAcrossTriangles) {
+    // Triangle A (rows 10..13): left edge normal n1, right vertex n2 nearly opposite, so
+    // rows 11 and 12 span n1 -> n2 (theta = pi - 1e-4: the nearest endpoint, general path)
+    // and rows 10 and 13 are n1 throughout. Triangle B, drawn after it at the same depth,
+    // covers it; its rows share A's queue.
+    const std::string head = "cull = \"none\"\n[camera]\nkind = \"screen\"\n[light]\ndirection = [1, 0, 1]\n"
+                             "[material]\nka = 0.1\nkd = 0.8\nks = 0.0\n[[mesh]]\n";
+    const std::string a = "[4, 10, 0.5], [4, 14, 0.5], [40, 12, 0.5]";
+    const std::string na = "[1, 0, 0], [1, 0, 0], [-0.999999995, 0.0001, 0]";
+    const std::string b = "[0, 9, 0.5], [0, 16, 0.5], [48, 12.5, 0.5]";
+    const std::string nb = "[0, 0, 1], [0, 0, 1], [0, 0, 1]";
+    std::string only_a = head + "vertices = [" + a + "]\nnormals = [" + na + "]\ntriangles = [[0, 1, 2]]\n";
+    std::string both = head + "vertices = [" + a + ", " + b + "]\nnormals = [" + na + ", " + nb +
+                       "]\ntriangles = [[0, 1, 2], [3, 4, 5]]\n";
+    const int w = 52, h = 20;
+    for (unsigned flags : {0u, unsigned(SB_SOFT_SKIP)}) {
+        sb::Image ia = sbt::render(sbt::scene_from_text(only_a, w, h), SB_INTERP_EA, w, h, flags);
+        sb::Image ib = sbt::render(sbt::scene_from_text(both, w, h), SB_INTERP_EA, w, h, flags);
+        int general = 0, checked = 0;
+        for (int j = 0; j < h; ++j)
+            for (int i = 0; i < w; ++i) {
+                size_t p = size_t(j) * w + i;
+                if (!ia.covered[p]) continue;
+                ++checked;
+                general += (j == 11 || j == 12) && ia.shade[p] != ia.shade[size_t(j) * w + 5];
+                EXPECT_EQ(ib.shade[p], ia.shade[p]) << "flags " << flags << ", pixel " << i << "," << j;
+            }
+        EXPECT_GT(checked, 60);
+        EXPECT_GT(general, 10) << "the right half of rows 11 and 12 takes n2 (the general path)";
     }
 }
 
