@@ -94,10 +94,17 @@ static int64_t area2(const sb_wvert *a, const sb_wvert *b, const sb_wvert *c) {
     return ((int64_t)b->X - a->X) * ((int64_t)c->Y - a->Y) - ((int64_t)c->X - a->X) * ((int64_t)b->Y - a->Y);
 }
 
-static int push_tri(sb_soft *ctx, const frame_geo *g, uint32_t a, uint32_t b, uint32_t c, uint32_t flags) {
+/* Whether the snapped triangle is drawn: not of zero area, and not a back face when those
+ * are culled. */
+static inline int drawn(const sb_soft *ctx, const frame_geo *g, uint32_t a, uint32_t b, uint32_t c) {
     int64_t s = area2(&ctx->verts[a], &ctx->verts[b], &ctx->verts[c]);
     if (s == 0) return 0;                                  /* zero snapped area: dropped */
     if (s > 0 && g->scene->cull == SB_CULL_BACK) return 0; /* clockwise: back face */
+    return 1;
+}
+
+static int push_tri(sb_soft *ctx, const frame_geo *g, uint32_t a, uint32_t b, uint32_t c, uint32_t flags) {
+    if (!drawn(ctx, g, a, b, c)) return 0;
     if (sb_grow((void **)&ctx->tris, &ctx->tri_cap, ctx->tri_count + 1, sizeof(sb_tri))) return -1;
     sb_tri *t = &ctx->tris[ctx->tri_count++];
     t->v[0] = a;
@@ -235,6 +242,77 @@ static void vert_range(const void *arg, int index, int count) {
  * microseconds; a vertex about 0.1). */
 #define SB_VERT_SPLIT_MIN 4096
 
+/* Mesh triangle t (its vertices from `base` on) into ctx->tris: dropped when wholly outside one
+ * plane, clipped when partly outside, else culled or kept (push_tri). */
+static int assemble(sb_soft *ctx, const frame_geo *g, const sb_mesh *mesh, size_t base, size_t t) {
+    const uint32_t *ix = mesh->indices + 3 * t;
+    uint32_t a = (uint32_t)(base + ix[0]), b = (uint32_t)(base + ix[1]), c = (uint32_t)(base + ix[2]);
+    unsigned oa = ctx->outcode[a], ob = ctx->outcode[b], oc = ctx->outcode[c];
+    if (oa & ob & oc) return 0; /* wholly outside one plane */
+    if (!(oa | ob | oc)) return push_tri(ctx, g, a, b, c, 0);
+    const cvert *cv = (const cvert *)ctx->clip;
+    cvert in[3] = {cv[a], cv[b], cv[c]};
+    return clip_triangle(ctx, g, in, oa | ob | oc);
+}
+
+/* The triangles of a large mesh split among the pool's threads in contiguous ranges: each
+ * thread keeps or culls the triangles wholly inside (as push_tri) into its part of
+ * ctx->stage, in file order (drawn, as push_tri), and marks those that need clipping; then the calling thread
+ * appends the parts in order, clipping the marked ones there (clipping makes vertices, whose
+ * indices follow file order). So ctx->tris and ctx->verts are what the serial loop makes, to
+ * the bit. */
+#define SB_TRI_SPLIT_MIN 8192
+#define SB_STAGE_CLIP UINT32_MAX /* a stage entry to clip: v[1] is the mesh triangle */
+typedef struct tri_job {
+    sb_soft *ctx;
+    const frame_geo *g;
+    const sb_mesh *mesh;
+    size_t base;
+    size_t *kept; /* per thread: its entries in ctx->stage from its range's first */
+} tri_job;
+
+static void tri_range(const void *arg, int index, int count) {
+    const tri_job *j = arg;
+    const sb_soft *ctx = j->ctx;
+    size_t n = j->mesh->triangle_count, lo = n * (size_t)index / (size_t)count;
+    size_t hi = n * (size_t)(index + 1) / (size_t)count, k = lo;
+    sb_tri *out = ctx->stage;
+    for (size_t t = lo; t < hi; ++t) {
+        const uint32_t *ix = j->mesh->indices + 3 * t;
+        uint32_t a = (uint32_t)(j->base + ix[0]), b = (uint32_t)(j->base + ix[1]), c = (uint32_t)(j->base + ix[2]);
+        unsigned oa = ctx->outcode[a], ob = ctx->outcode[b], oc = ctx->outcode[c];
+        if (oa & ob & oc) continue;
+        if (oa | ob | oc) {
+            out[k++] = (sb_tri){{SB_STAGE_CLIP, (uint32_t)t, 0}, 0};
+            continue;
+        }
+        if (drawn(ctx, j->g, a, b, c)) out[k++] = (sb_tri){{a, b, c}, 0};
+    }
+    j->kept[index] = k - lo;
+}
+
+static int split_triangles(sb_soft *ctx, const frame_geo *g, const sb_mesh *mesh, size_t base, int threads) {
+    size_t n = mesh->triangle_count;
+    if (sb_grow((void **)&ctx->stage, &ctx->stage_cap, n, sizeof(sb_tri)) ||
+        sb_grow((void **)&ctx->stage_kept, &ctx->stage_kept_cap, (size_t)threads, sizeof(size_t)))
+        return -1;
+    size_t *kept = ctx->stage_kept;
+    tri_job job = {ctx, g, mesh, base, kept};
+    sb_pool_run(&ctx->pool, tri_range, &job, threads);
+    for (int i = 0; i < threads; ++i) {
+        const sb_tri *part = ctx->stage + n * (size_t)i / (size_t)threads;
+        if (sb_grow((void **)&ctx->tris, &ctx->tri_cap, ctx->tri_count + kept[i], sizeof(sb_tri))) return -1;
+        for (size_t e = 0; e < kept[i]; ++e) {
+            if (part[e].v[0] != SB_STAGE_CLIP) {
+                ctx->tris[ctx->tri_count++] = part[e];
+            } else if (assemble(ctx, g, mesh, base, part[e].v[1])) {
+                return -1;
+            }
+        }
+    }
+    return 0;
+}
+
 int sb_geometry(sb_soft *ctx, const sb_scene *scene, sb_interp interp, int width, int height, int threads) {
     frame_geo g = frame_geo_of(scene, interp, width, height);
     size_t total = 0;
@@ -271,19 +349,11 @@ int sb_geometry(sb_soft *ctx, const sb_scene *scene, sb_interp interp, int width
     base = 0;
     for (size_t m = 0; m < scene->mesh_count; ++m) {
         const sb_mesh *mesh = &scene->meshes[m];
-        for (size_t t = 0; t < mesh->triangle_count; ++t) {
-            const uint32_t *ix = mesh->indices + 3 * t;
-            uint32_t a = (uint32_t)(base + ix[0]), b = (uint32_t)(base + ix[1]), c = (uint32_t)(base + ix[2]);
-            unsigned oa = ctx->outcode[a], ob = ctx->outcode[b], oc = ctx->outcode[c];
-            if (oa & ob & oc) continue; /* wholly outside one plane */
-            int rc;
-            if (!(oa | ob | oc)) {
-                rc = push_tri(ctx, &g, a, b, c, 0);
-            } else {
-                cvert in[3] = {cv[a], cv[b], cv[c]};
-                rc = clip_triangle(ctx, &g, in, oa | ob | oc);
-            }
-            if (rc) return -1;
+        if (mesh->triangle_count >= SB_TRI_SPLIT_MIN && threads > 1) {
+            if (split_triangles(ctx, &g, mesh, base, threads)) return -1;
+        } else {
+            for (size_t t = 0; t < mesh->triangle_count; ++t)
+                if (assemble(ctx, &g, mesh, base, t)) return -1;
         }
         base += mesh->vertex_count;
     }

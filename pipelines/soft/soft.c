@@ -34,6 +34,8 @@ void sb_soft_destroy(sb_soft *ctx) {
     free(ctx->outcode);
     free(ctx->clip);
     free(ctx->tris);
+    free(ctx->stage);
+    free(ctx->stage_kept);
     free(ctx->stats);
     free(ctx->bucket_start);
     free(ctx->bucket_tris);

@@ -93,6 +93,9 @@ struct sb_soft {
     size_t src_cap;
     sb_tri *tris;
     size_t tri_count, tri_cap;
+    sb_tri *stage;      /* the threads' triangles before they are appended in order (clip.c) */
+    size_t *stage_kept; /* per thread: how many it staged */
+    size_t stage_cap, stage_kept_cap;
     size_t triangles_in;
     sb_pool pool;
     unsigned last_flags;
@@ -120,8 +123,8 @@ struct sb_soft {
 int sb_grow(void **p, size_t *cap, size_t need, size_t elem);
 /* The frame's geometry (clip.c): vertices transformed, clipped at the near plane and the
  * guard band, snapped, culled, into ctx->verts and ctx->tris. The vertices of large meshes
- * are split among `threads` threads of ctx->pool (started with threads - 1 workers); the
- * triangles are set up in file order on the calling thread. -1: out of memory, -2: a
+ * are split among `threads` threads of ctx->pool (started with threads - 1 workers), and so
+ * are the triangles of large meshes, appended and clipped in file order (split_triangles). -1: out of memory, -2: a
  * singular model-view. */
 int sb_geometry(sb_soft *ctx, const sb_scene *scene, sb_interp interp, int width, int height, int threads);
 /* Buckets ctx->tris by the SB_ROW_BLOCK-row blocks they overlap, and orders the blocks

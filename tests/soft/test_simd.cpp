@@ -198,6 +198,30 @@ TEST(Threads, ImageIsBitIdenticalForEveryThreadCount) {
         }
 }
 
+TEST(Threads, ClippedLargeMeshIsBitIdenticalForEveryThreadCount) {
+    // A mesh of 8192 triangles or more has them culled among the threads, and the ones to
+    // clip clipped afterwards on the calling thread in file order (clip.c, split_triangles):
+    // the clip-made vertices and triangles must come out in the same order as on one
+    // thread. Level 6 (81,920 triangles) with the near plane cutting a cap off the sphere
+    // (a ring of clipped triangles round a hole).
+    std::string toml = sphere_toml(6, 0.4, "[0.1, 0.05, 3.0]");
+    toml.replace(toml.find("fovy_deg"), 0, "near = 2.1\n");
+    const int w = 333, h = 250;
+    sb::Scene sc = sbt::scene_from_text(toml, w, h);
+    for (sb_interp ip : {SB_INTERP_GOURAUD, SB_INTERP_PHONG, SB_INTERP_EA}) {
+        std::vector<float> one = render_raw(sc, ip, w, h, 1, SB_SOFT_SKIP | SB_SOFT_NORMALS);
+        size_t clipped = 0, n = size_t(w) * h;
+        for (size_t i = 0; i < n; ++i) clipped += (unsigned(one[one.size() - n + i]) & SB_SKIP_CLIPPED) != 0;
+        EXPECT_GT(clipped, 300u) << "pixels drawn by clipped triangles";
+        for (int t : {2, 3}) {
+            std::vector<float> many = render_raw(sc, ip, w, h, t, SB_SOFT_SKIP | SB_SOFT_NORMALS);
+            ASSERT_EQ(one.size(), many.size());
+            EXPECT_EQ(std::memcmp(one.data(), many.data(), one.size() * sizeof(float)), 0)
+                << sb_interp_name(ip) << " threads " << t;
+        }
+    }
+}
+
 TEST(Threads, EaEdgeCacheDoesNotChangeTheImage) {
     // The rasterizer's EA edge cache shares an edge's setup and recurrence state between the
     // two triangles that have it and between a triangle's row blocks (raster.c). With it off,
