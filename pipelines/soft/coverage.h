@@ -44,13 +44,13 @@ static inline void edge_x_init(edge_x *e, const sb_wvert *a, const sb_wvert *b, 
 
 static inline int64_t edge_x_ceil(const edge_x *e) { return e->q + (e->r > 0); }
 
+/* Branch-free: the carry is taken on about a fraction rs/m of the rows, in no pattern the
+ * branch predictor could learn, and the walk runs for every row of every triangle. */
 static inline void edge_x_step(edge_x *e) {
-    e->q += e->qs;
     e->r += e->rs;
-    if (e->r >= e->m) {
-        e->r -= e->m;
-        ++e->q;
-    }
+    int64_t carry = -(int64_t)(e->r >= e->m); /* all ones or zero */
+    e->r -= e->m & carry;
+    e->q += e->qs - carry;
 }
 
 #endif
