@@ -7,6 +7,8 @@
 void sb_ea_edge_init(ea_edge *ed, const sb_wvert *a, const sb_wvert *b) {
     ed->na = a->nd;
     ed->nb = b->nd;
+    ed->va = (sb_v4d){a->nd[0], a->nd[1], a->nd[2], 0.0};
+    ed->vb = (sb_v4d){b->nd[0], b->nd[1], b->nd[2], 0.0};
     sb_slerp_prepare(a->nd, b->nd, &ed->sl);
     ed->ya = a->Y / 256.0;
     ed->inv_dy = 256.0 / ((double)b->Y - a->Y);
@@ -41,25 +43,23 @@ static void ea_edge_anchor(ea_edge *ed, int j) {
         ed->e = ed->ae;
         return;
     }
-    double n0[3], e[3];
     if (ed->sl.mode == SB_SLERP_SIN) {
         double t = ((j + 0.5) - ed->ya) * ed->inv_dy, B = t * ed->sl.theta;
         double sB = sin(B), cB = cos(B);
         double wb = sB * ed->sl.inv_sin, wa = cB - ed->cot * sB;
         double db = (cB * ed->sw - sB * ed->hk) * ed->sl.inv_sin;
         double da = -wa * ed->hk - (ed->cot * cB + sB) * ed->sw;
-        for (int i = 0; i < 3; ++i) {
-            n0[i] = wa * ed->na[i] + wb * ed->nb[i];
-            e[i] = da * ed->na[i] + db * ed->nb[i];
-        }
+        /* n = wa na + wb nb, e = da na + db nb per channel, in registers: built from
+         * scalar stores, the vectors were read back before the stores could forward */
+        ed->n = ed->an = ed->va * wa + ed->vb * wb;
+        ed->e = ed->ae = ed->va * da + ed->vb * db;
     } else {
-        double n1[3];
+        double n0[3], n1[3];
         sb_ea_edge_eval(ed, j, n0);
         sb_ea_edge_eval(ed, j + 1, n1);
-        for (int i = 0; i < 3; ++i) e[i] = n1[i] - n0[i];
+        ed->n = ed->an = (sb_v4d){n0[0], n0[1], n0[2], 0.0};
+        ed->e = ed->ae = (sb_v4d){n1[0] - n0[0], n1[1] - n0[1], n1[2] - n0[2], 0.0};
     }
-    ed->n = ed->an = (sb_v4d){n0[0], n0[1], n0[2], 0.0};
-    ed->e = ed->ae = (sb_v4d){e[0], e[1], e[2], 0.0};
     ed->anchor_j = j;
 }
 

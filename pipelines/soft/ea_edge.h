@@ -27,6 +27,7 @@ typedef double sb_v4d __attribute__((vector_size(32))); /* 3 channels and a zero
 
 typedef struct ea_edge {
     const double *na, *nb;
+    sb_v4d va, vb; /* na, nb with a zero lane: the anchor's state in vector operations */
     sb_slerp_d sl;
     double ya, inv_dy;  /* window y of the top vertex, 1 / (yb - ya) */
     double xa, slope;   /* window x of the top vertex, (xb - xa) / (yb - ya) */
@@ -56,7 +57,7 @@ static inline void ea_edge_step(ea_edge *ed) {
 }
 
 static inline sb_v4f ea_edge_normal_f(const ea_edge *ed) {
-    return (sb_v4f){(float)ed->n[0], (float)ed->n[1], (float)ed->n[2], 0.0f};
+    return __builtin_convertvector(ed->n, sb_v4f); /* each lane rounded once; the fourth stays 0 */
 }
 
 /* The edge normal at row j, rounded to float for the span kernel: one step when j is the
