@@ -12,8 +12,7 @@ static inline int tri_rows(const sb_soft *ctx, const sb_tri *t, int *j0, int *j1
     int32_t lo = y0 < y1 ? y0 : y1, hi = y0 < y1 ? y1 : y0;
     if (y2 < lo) lo = y2;
     if (y2 > hi) hi = y2;
-    /* ceil((Y - 128) / 256) with an arithmetic shift (floor) */
-    int64_t a = ((int64_t)lo - 128 + 255) >> 8, b = ((int64_t)hi - 128 + 255) >> 8;
+    int64_t a = sb_centre_ceil(lo), b = sb_centre_ceil(hi);
     if (a < 0) a = 0;
     if (b > ctx->height) b = ctx->height;
     *j0 = (int)a;

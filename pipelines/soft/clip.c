@@ -88,16 +88,10 @@ static void to_window(const frame_geo *g, const cvert *c, sb_wvert *w) {
     w->shade = g->vertex_shades ? (float)sb_shade_ref(g->scene, c->n) : 0.0f;
 }
 
-/* Signed area (twice) of the snapped triangle, y down: negative is counter-clockwise
- * in the upright image, which is the front face (SPEC §1). */
-static int64_t area2(const sb_wvert *a, const sb_wvert *b, const sb_wvert *c) {
-    return ((int64_t)b->X - a->X) * ((int64_t)c->Y - a->Y) - ((int64_t)c->X - a->X) * ((int64_t)b->Y - a->Y);
-}
-
 /* Whether the snapped triangle is drawn: not of zero area, and not a back face when those
  * are culled. */
 static inline int drawn(const sb_soft *ctx, const frame_geo *g, uint32_t a, uint32_t b, uint32_t c) {
-    int64_t s = area2(&ctx->verts[a], &ctx->verts[b], &ctx->verts[c]);
+    int64_t s = sb_area2(&ctx->verts[a], &ctx->verts[b], &ctx->verts[c]);
     if (s == 0) return 0;                                  /* zero snapped area: dropped */
     if (s > 0 && g->scene->cull == SB_CULL_BACK) return 0; /* clockwise: back face */
     return 1;
@@ -242,17 +236,29 @@ static void vert_range(const void *arg, int index, int count) {
  * microseconds; a vertex about 0.1). */
 #define SB_VERT_SPLIT_MIN 4096
 
+/* Mesh triangle t's window vertex indices (its mesh's vertices from `base` on) into v[];
+ * returns its vertices' outcodes or'ed (0: wholly inside), or -1 when it lies wholly
+ * outside one plane. */
+static inline int tri_in(const sb_soft *ctx, const sb_mesh *mesh, size_t base, size_t t, uint32_t v[3]) {
+    const uint32_t *ix = mesh->indices + 3 * t;
+    uint32_t a = (uint32_t)(base + ix[0]), b = (uint32_t)(base + ix[1]), c = (uint32_t)(base + ix[2]);
+    v[0] = a;
+    v[1] = b;
+    v[2] = c;
+    unsigned oa = ctx->outcode[a], ob = ctx->outcode[b], oc = ctx->outcode[c];
+    return oa & ob & oc ? -1 : (int)(oa | ob | oc);
+}
+
 /* Mesh triangle t (its vertices from `base` on) into ctx->tris: dropped when wholly outside one
  * plane, clipped when partly outside, else culled or kept (push_tri). */
 static int assemble(sb_soft *ctx, const frame_geo *g, const sb_mesh *mesh, size_t base, size_t t) {
-    const uint32_t *ix = mesh->indices + 3 * t;
-    uint32_t a = (uint32_t)(base + ix[0]), b = (uint32_t)(base + ix[1]), c = (uint32_t)(base + ix[2]);
-    unsigned oa = ctx->outcode[a], ob = ctx->outcode[b], oc = ctx->outcode[c];
-    if (oa & ob & oc) return 0; /* wholly outside one plane */
-    if (!(oa | ob | oc)) return push_tri(ctx, g, a, b, c, 0);
+    uint32_t v[3];
+    int any = tri_in(ctx, mesh, base, t, v);
+    if (any < 0) return 0;
+    if (!any) return push_tri(ctx, g, v[0], v[1], v[2], 0);
     const cvert *cv = (const cvert *)ctx->clip;
-    cvert in[3] = {cv[a], cv[b], cv[c]};
-    return clip_triangle(ctx, g, in, oa | ob | oc);
+    cvert in[3] = {cv[v[0]], cv[v[1]], cv[v[2]]};
+    return clip_triangle(ctx, g, in, (unsigned)any);
 }
 
 /* The triangles of a large mesh split among the pool's threads in contiguous ranges: each
@@ -278,14 +284,14 @@ static void tri_range(const void *arg, int index, int count) {
     size_t hi = n * (size_t)(index + 1) / (size_t)count, k = lo;
     sb_tri *out = ctx->stage;
     for (size_t t = lo; t < hi; ++t) {
-        const uint32_t *ix = j->mesh->indices + 3 * t;
-        uint32_t a = (uint32_t)(j->base + ix[0]), b = (uint32_t)(j->base + ix[1]), c = (uint32_t)(j->base + ix[2]);
-        unsigned oa = ctx->outcode[a], ob = ctx->outcode[b], oc = ctx->outcode[c];
-        if (oa & ob & oc) continue;
-        if (oa | ob | oc) {
+        uint32_t v[3];
+        int any = tri_in(ctx, j->mesh, j->base, t, v);
+        if (any < 0) continue;
+        if (any) {
             out[k++] = (sb_tri){{SB_STAGE_CLIP, (uint32_t)t, 0}, 0};
             continue;
         }
+        uint32_t a = v[0], b = v[1], c = v[2];
         if (drawn(ctx, j->g, a, b, c)) out[k++] = (sb_tri){{a, b, c}, 0};
     }
     j->kept[index] = k - lo;

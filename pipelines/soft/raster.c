@@ -288,13 +288,6 @@ static inline __attribute__((always_inline)) void row_ea(const tri_setup *t, ea_
 
 /* ------------------------------------------------------------ the triangle */
 
-/* Twice the signed area of the triangle sorted by y: > 0 when V1 is right of the long edge
- * (y down), so the short edges are the right ones. */
-static inline int64_t area2_sorted(const sb_wvert *const v[3]) {
-    return ((int64_t)v[1]->X - v[0]->X) * ((int64_t)v[2]->Y - v[0]->Y) -
-           ((int64_t)v[2]->X - v[0]->X) * ((int64_t)v[1]->Y - v[0]->Y);
-}
-
 /* The triangle's barycentric planes in window units, from its snapped vertices sorted by
  * y (SPEC §1: everything after snapping comes from the snapped positions). */
 static inline __attribute__((always_inline)) void tri_planes(tri_setup *t, const sb_wvert *const v[3], uint32_t flags) {
@@ -427,13 +420,13 @@ static void raster_triangle(const sb_raster_job *job, uint32_t ti, int row_begin
         if (v[k]->X < xlo) xlo = v[k]->X;
         if (v[k]->X > xhi) xhi = v[k]->X;
     }
-    int64_t c0 = ((int64_t)xlo - 128 + 255) >> 8, c1 = ((int64_t)xhi - 128 + 255) >> 8; /* ceil((X - 128)/256) */
+    int64_t c0 = sb_centre_ceil(xlo), c1 = sb_centre_ceil(xhi);
     if (c0 < 0) c0 = 0;
     if (c1 > W) c1 = W;
     if (c0 >= c1) return;
     int jm = (int)ceil_div((int64_t)v[1]->Y - 128, 256); /* rows below use V1->V2 */
-    int right_short = area2_sorted(v) > 0;
-    sb_phong_row rows[SB_ROW_BLOCK]; /* the spans j, [i0, i1); z0 is the packed path's */
+    int right_short = sb_area2(v[0], v[1], v[2]) > 0;    /* V1 right of the long edge */
+    sb_phong_row rows[SB_ROW_BLOCK];                     /* the spans j, [i0, i1); z0 is the packed path's */
     int nrows = 0;
     edge_x el, er;
     int j = (int)jb, block_end = (int)je;

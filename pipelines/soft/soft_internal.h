@@ -42,6 +42,17 @@ typedef struct sb_wvert {
     double nd[3]; /* the same in double, for the double references */
 } sb_wvert;
 
+/* Twice the signed area of the snapped triangle a, b, c, y down: negative is
+ * counter-clockwise in the upright image, which is the front face (SPEC §1); for a triangle
+ * sorted by y, positive when V1 is right of the long edge. */
+static inline int64_t sb_area2(const sb_wvert *a, const sb_wvert *b, const sb_wvert *c) {
+    return ((int64_t)b->X - a->X) * ((int64_t)c->Y - a->Y) - ((int64_t)c->X - a->X) * ((int64_t)b->Y - a->Y);
+}
+
+/* The first pixel index whose centre k + 1/2 is at or past X (1/256 px): ceil((X - 128) /
+ * 256), by an arithmetic shift (floor). Rows and columns alike. */
+static inline int64_t sb_centre_ceil(int64_t X) { return (X - 128 + 255) >> 8; }
+
 /* A triangle ready to rasterize: indices into the window vertices. */
 typedef struct sb_tri {
     uint32_t v[3];

@@ -208,3 +208,28 @@ TEST(Coverage, SmallTrianglesAndSliversCoverExactlyTheirPixelCentres) {
             }
     }
 }
+
+TEST(Coverage, CentresExactlyOnABoundingBoxEdgeAreKept) {
+    // The rasterizer's column test and the bucketing's first row both take the first pixel
+    // centre at or past a vertex (sb_centre_ceil); a vertex exactly on a centre must count
+    // that centre. A 0.4-px sliver whose left edge runs down the centres of column 10 (left
+    // edges are in), and a flat-topped triangle whose top edge lies on the centres of row
+    // 31, the last row of the first 32-row block (top edges are in): rounded up, the sliver
+    // would be dropped whole and row 31 never drawn.
+    const int w = 40, h = 40;
+    std::array<P, 3> sliver = {P{10.5, 2.0}, P{10.5, 8.0}, P{10.9, 5.0}};
+    std::array<P, 3> flat_top = {P{2.0, 31.5}, P{12.0, 31.5}, P{7.0, 36.0}};
+    size_t column10 = 0, row31 = 0;
+    for (int j = 0; j < h; ++j) {
+        column10 += covers(sliver[0], sliver[1], sliver[2], 10, j);
+        for (int i = 0; i < w; ++i) row31 += j == 31 && covers(flat_top[0], flat_top[1], flat_top[2], i, j);
+    }
+    ASSERT_EQ(column10, 6u); // rows 2-7
+    ASSERT_EQ(row31, 10u);   // columns 2-11
+    for (const auto &t : {sliver, flat_top}) {
+        size_t n = 0;
+        for (int j = 0; j < h; ++j)
+            for (int i = 0; i < w; ++i) n += covers(t[0], t[1], t[2], i, j);
+        check_tiling({t}, w, h, n);
+    }
+}
